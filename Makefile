@@ -1,0 +1,40 @@
+# The README's two commands: `make repro` and `make test`. Both create .venv if missing and
+# install the pinned dependencies first, so they work on a fresh clone.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+export DVC_NO_ANALYTICS := 1
+export MPLBACKEND := Agg
+
+.PHONY: setup repro test test-fast lint params clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+# The learning experiment as DVC stages (default: parametric, one-pump, delta_theta).
+repro: setup
+	test -d .git || git init -q
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/dvc repro
+
+# The test suite, slow end-to-end tests included (CI runs exactly this).
+test: setup
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+
+test-fast: setup
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -m "not slow"
+
+lint: setup
+	$(BIN)/ruff check .
+
+params: setup
+	$(BIN)/python -m pipeline.dvc_stages params
+
+clean:
+	rm -rf outputs/* .dvc/tmp .dvc/cache

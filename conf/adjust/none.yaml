@@ -1,0 +1,7 @@
+# Pure model-based learning: the baseline the paper compares direct task-level learning with.
+strategy: none
+initial: 0.0
+step: 0.0
+stall:
+  min_height_gain: 0.02
+  min_parameter_change: 0.01

@@ -1,0 +1,53 @@
+# The composed experiment. `params.yaml` at the top level is this file composed (a test keeps
+# them equal), so `dvc exp run -S model=...` works through DVC's Hydra composition.
+defaults:
+  - robot: default
+  - demo: one_pump
+  - model: parametric
+  - planner: default
+  - adjust: delta_theta
+  - tracking: sqlite
+  - _self_
+
+seed: 0  # vision noise of the demonstration and of every trial derive from it
+
+trials:
+  max: 8  # trials of fit -> plan -> execute -> evaluate before giving up
+
+capture:
+  # §5: the balance controller takes over within 0.5 rad of upright with an upward angular
+  # velocity below 3 rad/s. As written it also admits states moving away from upright, which
+  # LQR catches only by running the hand into the workspace limit, so we also require the
+  # pendulum to be moving towards upright (theta * theta_dot <= 0).
+  angle_rad: 0.5
+  velocity_rad_s: 3.0
+
+balance:
+  # Eq. 4 weights on (theta, theta_dot, x, x_dot) and x_ddot for control.dlqr.
+  q: [1200.0, 25.0, 125.0, 50.0]
+  r: 1.5
+
+smoothing:
+  # Smoothing-spline penalties (scipy make_smoothing_spline `lam`, same for theta and x) used to
+  # estimate velocities and accelerations from 60 Hz positions. Explicit, because generalised
+  # cross-validation was seen to pick a near-straight line for some trial recordings, and on
+  # balancing data a one-step regression on cross-validated smoothing is biased badly by the
+  # errors in its inputs (the human's balancing hand moves below about 3 Hz).
+  swing: 1.0e-5  # demonstrations and robot trials (velocity error ~0.13 rad/s at 0.01 rad noise)
+  balance: 1.0e-3  # balancing data for Eq. 3
+
+success:
+  hold_s: 5.0  # balanced this long ...
+  angle_rad: 0.35  # ... within this angle of upright, the hand inside the workspace
+
+hydra:
+  job:
+    chdir: false
+  run:
+    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: outputs/multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  callbacks:
+    tracking_store:
+      _target_: pipeline.hydra_app.CreateTrackingStore

@@ -1,0 +1,23 @@
+# §6.1 trajectory optimisation: hand acceleration as a cubic spline through knots, Eq. 6 cost
+# over a rollout of the learned model, Levenberg-Marquardt-style least squares on the knots
+# with the exact Jacobian from forward sensitivities, seeded with the demonstration.
+knot_spacing_frames: 6
+# Eq. 6 weights on the deviation (theta, theta_dot, x, x_dot) from the demonstration. With
+# identity weights and R = 1 in SI units the optimum is not to swing up at all: the effort term
+# (m/s^2, tens per frame) swamps the angle error (rad). Angle tracking dominates here.
+weights:
+  theta: 10.0
+  theta_dot: 0.3
+  x: 3.0
+  x_dot: 0.3
+control_weight: 0.0005
+# The transition state (the last planned frame) carries the weight it needs so that the
+# optimum ends in the capture region; the demo-seeded local optimum otherwise stops short.
+transition_weights:
+  theta: 2000.0
+  theta_dot: 50.0
+  x: 20.0
+  x_dot: 2.0
+workspace_margin_m: 0.05  # plans keep this far inside the workspace
+workspace_weight: 10000.0
+max_iterations: 200

@@ -1,0 +1,32 @@
+# The simulated robot (§3): a hand on a horizontal slider holding the axis of a pendulum with
+# distributed mass. Rod plus tip ball give an effective length I/(m*l_c) of about 0.290 m, so
+# the ideal alpha2 = dt*g/l is about 0.56 at dt = 1/60 s, as in the paper's Eq. 1.
+name: default
+physics_hz: 600  # MuJoCo timestep 1/600 s, 10 substeps per 60 Hz control frame
+hand:
+  mass_kg: 1.5
+  workspace_m: 0.5  # slider range is +-workspace_m
+  accel_limit_m_s2: 30.0  # the planner and the balance controller never command more
+servo:
+  # PD plus feed-forward of the hand's own mass only (it ignores the pendulum's load), driving
+  # a force actuator with a first-order lag: about 2 cm of tracking error, like a real arm.
+  kp: 1500.0
+  kv: 70.0
+  lag_s: 0.015
+pendulum:
+  rod_length_m: 0.31
+  rod_mass_kg: 0.05
+  tip_mass_kg: 0.10
+  tip_radius_m: 0.02
+  damping_nms: 0.003  # viscous joint damping [N m s]
+  frictionloss_nm: 0.004  # dry friction [N m]
+vision:
+  delay_s: 0.12  # §3: event to response
+  angle_noise_rad: 0.01
+  position_noise_m: 0.003
+  predict_forward: true  # Kalman prediction over the delay with the commands already sent
+estimator:
+  # §3: an idealized pendulum model in the Kalman filter, not changed during learning.
+  length_m: 0.29
+  accel_noise: 4.0  # std of unmodelled hand acceleration [m/s^2]
+  angular_accel_noise: 4.0  # std of unmodelled angular acceleration [rad/s^2]

@@ -1,0 +1,5 @@
+# No MLflow, no Rerun: summary.json, figures and trial files are still written.
+enabled: false
+uri: null
+experiment: swingup
+rerun: false

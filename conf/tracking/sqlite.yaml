@@ -1,0 +1,6 @@
+# MLflow store and Rerun recordings. `uri: null` is a SQLite store at outputs/mlflow.db under
+# the project root (artifacts in outputs/mlartifacts); give a server URI to log elsewhere.
+enabled: true
+uri: null
+experiment: swingup
+rerun: true

@@ -1,0 +1,209 @@
+# The learning experiment in the paper's order: the demonstration, its ingestion, then for each
+# trial fit -> plan -> execute -> evaluate (unrolled, each trial depending on the previous one),
+# then the report (summary, metrics, figures, Rerun recording, MLflow runs).
+# Stages read params.yaml, the composed conf/ (`dvc exp run -S model=...` recomposes it).
+vars:
+  - trials:
+      - {k: 1, prev: 0}
+      - {k: 2, prev: 1}
+      - {k: 3, prev: 2}
+      - {k: 4, prev: 3}
+      - {k: 5, prev: 4}
+      - {k: 6, prev: 5}
+      - {k: 7, prev: 6}
+      - {k: 8, prev: 7}
+
+stages:
+  demonstrate:
+    cmd: python -m pipeline.dvc_stages demonstrate
+    deps:
+      - pipeline/dvc_stages.py
+      - pipeline/steps.py
+      - pipeline/io.py
+      - pipeline/config.py
+      - pipeline/vocabulary.py
+      - pipeline/task.py
+      - stages/ingest/demonstrator.py
+    params:
+      - seed
+      - demo.path
+      - demo.balance_path
+      - demo.demonstrator
+    outs:
+      - outputs/demo
+
+  ingest:
+    cmd: python -m pipeline.dvc_stages ingest
+    deps:
+      - pipeline/dvc_stages.py
+      - pipeline/steps.py
+      - pipeline/io.py
+      - pipeline/config.py
+      - pipeline/vocabulary.py
+      - pipeline/task.py
+      - stages/ingest/__init__.py
+      - outputs/demo
+    params:
+      - capture.angle_rad
+      - capture.velocity_rad_s
+      - smoothing.swing
+      - smoothing.balance
+    outs:
+      - outputs/ingest
+      - outputs/trials/0
+
+  fit:
+    foreach: ${trials}
+    do:
+      cmd: python -m pipeline.dvc_stages fit ${item.k}
+      deps:
+        - pipeline/dvc_stages.py
+        - pipeline/steps.py
+        - pipeline/io.py
+        - pipeline/config.py
+        - pipeline/vocabulary.py
+        - pipeline/task.py
+        - stages/fit
+        - stages/ingest/__init__.py
+        - outputs/ingest/balancing.npz
+        - outputs/trials/${item.prev}/database.npz
+        - outputs/trials/${item.prev}/learner.json
+      params:
+        - model.kind
+        - model.angle_at
+        - balance.q
+        - balance.r
+        - trials.max
+      outs:
+        - outputs/trials/${item.k}/model.json
+
+  plan:
+    foreach: ${trials}
+    do:
+      cmd: python -m pipeline.dvc_stages plan ${item.k}
+      deps:
+        - pipeline/dvc_stages.py
+        - pipeline/steps.py
+        - pipeline/io.py
+        - pipeline/config.py
+        - pipeline/vocabulary.py
+        - pipeline/task.py
+        - stages/plan
+        - outputs/ingest/demonstration.npz
+        - outputs/trials/${item.prev}/learner.json
+        - outputs/trials/${item.k}/model.json
+      params:
+        - planner
+        - robot.hand
+        - capture
+        - trials.max
+      outs:
+        - outputs/trials/${item.k}/plan.npz
+
+  execute:
+    foreach: ${trials}
+    do:
+      cmd: python -m pipeline.dvc_stages execute ${item.k}
+      deps:
+        - pipeline/dvc_stages.py
+        - pipeline/steps.py
+        - pipeline/io.py
+        - pipeline/config.py
+        - pipeline/vocabulary.py
+        - pipeline/task.py
+        - stages/execute
+        - outputs/trials/${item.prev}/learner.json
+        - outputs/trials/${item.k}/plan.npz
+        - outputs/trials/${item.k}/model.json
+      params:
+        - seed
+        - robot
+        - capture
+        - success.hold_s
+        - trials.max
+      outs:
+        - outputs/trials/${item.k}/record.npz
+
+  evaluate:
+    foreach: ${trials}
+    do:
+      cmd: python -m pipeline.dvc_stages evaluate ${item.k}
+      deps:
+        - pipeline/dvc_stages.py
+        - pipeline/steps.py
+        - pipeline/io.py
+        - pipeline/config.py
+        - pipeline/vocabulary.py
+        - pipeline/task.py
+        - stages/evaluate
+        - stages/fit
+        - outputs/trials/${item.prev}/learner.json
+        - outputs/trials/${item.prev}/database.npz
+        - outputs/trials/${item.k}/record.npz
+        - outputs/trials/${item.k}/plan.npz
+        - outputs/trials/${item.k}/model.json
+      params:
+        - adjust
+        - success
+        - capture.angle_rad
+        - planner.weights
+        - planner.control_weight
+        - planner.transition_weights
+        - smoothing.swing
+        - trials.max
+      outs:
+        - outputs/trials/${item.k}/evaluation.json
+        - outputs/trials/${item.k}/learner.json
+        - outputs/trials/${item.k}/database.npz
+
+  # Outputs are not cached: the run-cache never restores this stage without running it, so
+  # MLflow logging and the Rerun recording are never skipped.
+  report:
+    cmd: python -m pipeline.dvc_stages report
+    deps:
+      - pipeline/dvc_stages.py
+      - pipeline/steps.py
+      - pipeline/io.py
+      - pipeline/config.py
+      - pipeline/vocabulary.py
+      - pipeline/task.py
+      - pipeline/job.py
+      - pipeline/figures.py
+      - pipeline/tracking.py
+      - outputs/ingest/demonstration.npz
+      - outputs/trials/1/evaluation.json
+      - outputs/trials/2/evaluation.json
+      - outputs/trials/3/evaluation.json
+      - outputs/trials/4/evaluation.json
+      - outputs/trials/5/evaluation.json
+      - outputs/trials/6/evaluation.json
+      - outputs/trials/7/evaluation.json
+      - outputs/trials/8/evaluation.json
+      - outputs/trials/8/learner.json
+    params:
+      - tracking
+    outs:
+      - outputs/summary.json:
+          cache: false
+      - outputs/figures:
+          cache: false
+      - outputs/plots:
+          cache: false
+      - outputs/swingup.rrd:
+          cache: false
+    metrics:
+      - outputs/metrics.json:
+          cache: false
+
+plots:
+  - outputs/plots/learning.csv:
+      x: trial
+      y: max_height
+      title: Highest point reached per trial (0 hanging, 1 upright)
+  - outputs/plots/theta.csv:
+      x: t
+      title: Pendulum angle (rad) against time, demonstration and trials
+  - outputs/plots/x.csv:
+      x: t
+      title: Hand position (m) against time, demonstration and trials
+  - outputs/figures/learning.png

@@ -1,0 +1,93 @@
+# Generated from conf/ by `python -m pipeline.dvc_stages params`; do not edit.
+seed: 0
+robot:
+  name: default
+  physics_hz: 600
+  hand:
+    mass_kg: 1.5
+    workspace_m: 0.5
+    accel_limit_m_s2: 30.0
+  servo:
+    kp: 1500.0
+    kv: 70.0
+    lag_s: 0.015
+  pendulum:
+    rod_length_m: 0.31
+    rod_mass_kg: 0.05
+    tip_mass_kg: 0.1
+    tip_radius_m: 0.02
+    damping_nms: 0.003
+    frictionloss_nm: 0.004
+  vision:
+    delay_s: 0.12
+    angle_noise_rad: 0.01
+    position_noise_m: 0.003
+    predict_forward: true
+  estimator:
+    length_m: 0.29
+    accel_noise: 4.0
+    angular_accel_noise: 4.0
+demo:
+  name: one_pump
+  path: null
+  balance_path: null
+  demonstrator:
+    pumps: 1
+    length_m: 0.25
+    hand_range_m: 0.35
+    balance_after_s: 2.0
+    balance_data_s: 30.0
+    balance_length_m: 0.29
+    balance_push_rad_s: 0.3
+    balance_hand_noise_m_s2: 6.0
+    angle_noise_rad: 0.01
+    position_noise_m: 0.003
+model:
+  kind: parametric
+  angle_at: mid_frame
+planner:
+  knot_spacing_frames: 6
+  weights:
+    theta: 10.0
+    theta_dot: 0.3
+    x: 3.0
+    x_dot: 0.3
+  control_weight: 0.0005
+  transition_weights:
+    theta: 2000.0
+    theta_dot: 50.0
+    x: 20.0
+    x_dot: 2.0
+  workspace_margin_m: 0.05
+  workspace_weight: 10000.0
+  max_iterations: 200
+adjust:
+  strategy: delta_theta
+  initial: 0.5
+  step: 0.2
+  stall:
+    min_height_gain: 0.02
+    min_parameter_change: 0.01
+tracking:
+  enabled: true
+  uri: null
+  experiment: swingup
+  rerun: true
+trials:
+  max: 8
+capture:
+  angle_rad: 0.5
+  velocity_rad_s: 3.0
+balance:
+  q:
+  - 1200.0
+  - 25.0
+  - 125.0
+  - 50.0
+  r: 1.5
+smoothing:
+  swing: 1.0e-05
+  balance: 0.001
+success:
+  hold_s: 5.0
+  angle_rad: 0.35

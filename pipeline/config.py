@@ -1,0 +1,351 @@
+"""Configuration: the schema of `conf/` as dataclasses, loading and validation.
+
+`conf/` is plain YAML (DVC composes it without importing project code); the code validates a
+composed config against these dataclasses when it loads it, so a wrong type, an unknown key or
+an impossible value fails with one line naming the field.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pipeline.vocabulary import InputError
+
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
+
+
+def _positive(name: str, value: float) -> None:
+    """Reject a value that must be strictly positive."""
+    if not value > 0:
+        raise InputError(f"config {name} = {value!r}: expected a value > 0")
+
+
+def _non_negative(name: str, value: float) -> None:
+    """Reject a value that must be zero or positive."""
+    if not value >= 0:
+        raise InputError(f"config {name} = {value!r}: expected a value >= 0")
+
+
+def _one_of(name: str, value: str, options: tuple[str, ...]) -> None:
+    """Reject a value outside a fixed set of options."""
+    if value not in options:
+        raise InputError(f"config {name} = {value!r}: expected one of {', '.join(options)}")
+
+
+@dataclass
+class HandConfig:
+    mass_kg: float = 1.5
+    workspace_m: float = 0.5
+    accel_limit_m_s2: float = 30.0
+
+
+@dataclass
+class ServoConfig:
+    kp: float = 1500.0
+    kv: float = 70.0
+    lag_s: float = 0.015
+
+
+@dataclass
+class PendulumConfig:
+    rod_length_m: float = 0.31
+    rod_mass_kg: float = 0.05
+    tip_mass_kg: float = 0.10
+    tip_radius_m: float = 0.02
+    damping_nms: float = 0.003
+    frictionloss_nm: float = 0.004
+
+    @property
+    def effective_length_m(self) -> float:
+        """Length of the equivalent point-mass pendulum, I / (m l_c) about the hinge."""
+        rod, tip, length = self.rod_mass_kg, self.tip_mass_kg, self.rod_length_m
+        inertia = rod * length**2 / 3 + tip * length**2
+        return inertia / (rod * length / 2 + tip * length)
+
+
+@dataclass
+class VisionConfig:
+    delay_s: float = 0.12
+    angle_noise_rad: float = 0.01
+    position_noise_m: float = 0.003
+    predict_forward: bool = True
+
+
+@dataclass
+class EstimatorConfig:
+    length_m: float = 0.29
+    accel_noise: float = 4.0
+    angular_accel_noise: float = 4.0
+
+
+@dataclass
+class RobotConfig:
+    name: str = "default"
+    physics_hz: int = 600
+    hand: HandConfig = field(default_factory=HandConfig)
+    servo: ServoConfig = field(default_factory=ServoConfig)
+    pendulum: PendulumConfig = field(default_factory=PendulumConfig)
+    vision: VisionConfig = field(default_factory=VisionConfig)
+    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
+
+    def __post_init__(self) -> None:
+        if self.physics_hz <= 0 or self.physics_hz % 60:
+            raise InputError(
+                f"config robot.physics_hz = {self.physics_hz!r}: expected a positive multiple of 60"
+            )
+        for name in ("mass_kg", "workspace_m", "accel_limit_m_s2"):
+            _positive(f"robot.hand.{name}", getattr(self.hand, name))
+        for name in ("kp", "kv"):
+            _positive(f"robot.servo.{name}", getattr(self.servo, name))
+        _non_negative("robot.servo.lag_s", self.servo.lag_s)
+        for name in ("rod_length_m", "rod_mass_kg", "tip_radius_m"):
+            _positive(f"robot.pendulum.{name}", getattr(self.pendulum, name))
+        for name in ("tip_mass_kg", "damping_nms", "frictionloss_nm"):
+            _non_negative(f"robot.pendulum.{name}", getattr(self.pendulum, name))
+        for name in ("delay_s", "angle_noise_rad", "position_noise_m"):
+            _non_negative(f"robot.vision.{name}", getattr(self.vision, name))
+        for name in ("length_m", "accel_noise", "angular_accel_noise"):
+            _positive(f"robot.estimator.{name}", getattr(self.estimator, name))
+
+
+@dataclass
+class DemonstratorConfig:
+    pumps: int = 1
+    length_m: float = 0.25
+    hand_range_m: float = 0.35
+    balance_after_s: float = 2.0
+    balance_data_s: float = 30.0
+    balance_length_m: float = 0.29
+    balance_push_rad_s: float = 0.3
+    balance_hand_noise_m_s2: float = 6.0
+    angle_noise_rad: float = 0.01
+    position_noise_m: float = 0.003
+
+    def __post_init__(self) -> None:
+        if self.pumps not in (1, 2):
+            raise InputError(f"config demo.demonstrator.pumps = {self.pumps!r}: expected 1 or 2")
+        for name in ("length_m", "hand_range_m", "balance_data_s", "balance_length_m"):
+            _positive(f"demo.demonstrator.{name}", getattr(self, name))
+        for name in ("balance_after_s", "balance_push_rad_s", "balance_hand_noise_m_s2",
+                     "angle_noise_rad", "position_noise_m"):
+            _non_negative(f"demo.demonstrator.{name}", getattr(self, name))
+
+
+@dataclass
+class DemoConfig:
+    name: str = "one_pump"
+    path: str | None = None
+    balance_path: str | None = None
+    demonstrator: DemonstratorConfig = field(default_factory=DemonstratorConfig)
+
+
+@dataclass
+class ModelConfig:
+    kind: str = "parametric"
+    angle_at: str = "mid_frame"
+
+    def __post_init__(self) -> None:
+        _one_of("model.kind", self.kind, ("parametric",))
+        _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
+
+
+@dataclass
+class StateWeights:
+    theta: float = 1.0
+    theta_dot: float = 1.0
+    x: float = 1.0
+    x_dot: float = 1.0
+
+    def as_list(self) -> list[float]:
+        """The weights in state order (theta, theta_dot, x, x_dot)."""
+        return [self.theta, self.theta_dot, self.x, self.x_dot]
+
+
+@dataclass
+class PlannerConfig:
+    knot_spacing_frames: int = 6
+    weights: StateWeights = field(default_factory=StateWeights)
+    control_weight: float = 0.0005
+    transition_weights: StateWeights = field(default_factory=StateWeights)
+    workspace_margin_m: float = 0.05
+    workspace_weight: float = 1.0e4
+    max_iterations: int = 200
+
+    def __post_init__(self) -> None:
+        if self.knot_spacing_frames < 1:
+            raise InputError(
+                f"config planner.knot_spacing_frames = {self.knot_spacing_frames!r}: expected >= 1"
+            )
+        for group in ("weights", "transition_weights"):
+            for name, value in asdict(getattr(self, group)).items():
+                _non_negative(f"planner.{group}.{name}", value)
+        _non_negative("planner.control_weight", self.control_weight)
+        _non_negative("planner.workspace_margin_m", self.workspace_margin_m)
+        _non_negative("planner.workspace_weight", self.workspace_weight)
+        if self.max_iterations < 1:
+            raise InputError(
+                f"config planner.max_iterations = {self.max_iterations!r}: expected >= 1"
+            )
+
+
+@dataclass
+class StallConfig:
+    min_height_gain: float = 0.02
+    min_parameter_change: float = 0.01
+
+
+@dataclass
+class AdjustConfig:
+    strategy: str = "delta_theta"
+    initial: float = 0.5
+    step: float = 0.2
+    stall: StallConfig = field(default_factory=StallConfig)
+
+    def __post_init__(self) -> None:
+        _one_of("adjust.strategy", self.strategy, ("none", "delta_theta"))
+        _non_negative("adjust.step", self.step)
+        _non_negative("adjust.stall.min_height_gain", self.stall.min_height_gain)
+        _non_negative("adjust.stall.min_parameter_change", self.stall.min_parameter_change)
+
+
+@dataclass
+class TrackingConfig:
+    enabled: bool = True
+    uri: str | None = None
+    experiment: str = "swingup"
+    rerun: bool = True
+
+
+@dataclass
+class TrialsConfig:
+    max: int = 8
+
+    def __post_init__(self) -> None:
+        if self.max < 1:
+            raise InputError(f"config trials.max = {self.max!r}: expected an integer >= 1")
+
+
+@dataclass
+class CaptureConfig:
+    angle_rad: float = 0.5
+    velocity_rad_s: float = 3.0
+
+    def __post_init__(self) -> None:
+        _positive("capture.angle_rad", self.angle_rad)
+        _positive("capture.velocity_rad_s", self.velocity_rad_s)
+
+
+@dataclass
+class BalanceConfig:
+    q: list[float] = field(default_factory=lambda: [1200.0, 25.0, 125.0, 50.0])
+    r: float = 1.5
+
+    def __post_init__(self) -> None:
+        if len(self.q) != 4:
+            raise InputError(f"config balance.q has {len(self.q)} entries: expected 4")
+        for i, value in enumerate(self.q):
+            _non_negative(f"balance.q[{i}]", value)
+        _positive("balance.r", self.r)
+
+
+@dataclass
+class SmoothingConfig:
+    swing: float = 1.0e-5
+    balance: float = 1.0e-3
+
+    def __post_init__(self) -> None:
+        _positive("smoothing.swing", self.swing)
+        _positive("smoothing.balance", self.balance)
+
+
+@dataclass
+class SuccessConfig:
+    hold_s: float = 5.0
+    angle_rad: float = 0.35
+
+    def __post_init__(self) -> None:
+        _positive("success.hold_s", self.hold_s)
+        _positive("success.angle_rad", self.angle_rad)
+
+
+@dataclass
+class Config:
+    """The whole experiment (the composed `conf/config.yaml`)."""
+
+    seed: int = 0
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    demo: DemoConfig = field(default_factory=DemoConfig)
+    model: ModelConfig = field(default_factory=ModelConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    adjust: AdjustConfig = field(default_factory=AdjustConfig)
+    tracking: TrackingConfig = field(default_factory=TrackingConfig)
+    trials: TrialsConfig = field(default_factory=TrialsConfig)
+    capture: CaptureConfig = field(default_factory=CaptureConfig)
+    balance: BalanceConfig = field(default_factory=BalanceConfig)
+    smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
+    success: SuccessConfig = field(default_factory=SuccessConfig)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The config as plain nested dicts (what summary.json and MLflow params carry)."""
+        return asdict(self)
+
+    def digest(self) -> str:
+        """A short hash of the config: identical configs give identical digests."""
+        text = json.dumps(self.as_dict(), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def job_name(self) -> str:
+        """A run name from the user's choices, e.g. parametric-one_pump-delta_theta-seed0."""
+        parts = [self.model.kind, self.demo.name, self.adjust.strategy, self.robot.name]
+        return "-".join(parts) + f"-seed{self.seed}"
+
+
+def validate(raw: Any) -> Config:
+    """Validate a composed config (DictConfig or plain dict) against the schema."""
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    container = raw if isinstance(raw, dict) else OmegaConf.to_container(raw, resolve=True)
+    container = {k: v for k, v in container.items() if k != "hydra"}
+    try:
+        merged = OmegaConf.merge(OmegaConf.structured(Config), container)
+        config = OmegaConf.to_object(merged)
+    except OmegaConfBaseException as error:
+        key = getattr(error, "full_key", None) or "?"
+        message = str(error).splitlines()[0]
+        raise InputError(f"config {key}: {message}") from None
+    assert isinstance(config, Config)
+    return config
+
+
+def load_params(path: Path | str) -> Config:
+    """Load and validate a composed config file such as `params.yaml`."""
+    import yaml
+
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise InputError(f"{path}: cannot read a YAML config ({error})") from None
+    if not isinstance(raw, dict):
+        raise InputError(f"{path}: expected a mapping of config groups")
+    return validate(raw)
+
+
+def compose(overrides: list[str] | None = None) -> Config:
+    """Compose `conf/` with Hydra overrides and validate it (tests, tools, DVC entry points)."""
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    try:
+        with initialize_config_dir(str(PROJECT_ROOT / "conf"), version_base="1.3"):
+            raw = hydra_compose("config", overrides=overrides or [])
+    except (HydraException, OmegaConfBaseException) as error:
+        raise InputError(f"config: {str(error).splitlines()[0]}") from None
+    return validate(raw)

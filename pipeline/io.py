@@ -1,0 +1,161 @@
+"""File I/O between stages: every file appears complete or not at all (write, then rename).
+
+Arrays go to `.npz` (loaded without pickle), scalars and small records to JSON.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pipeline.vocabulary import (
+    BalancePolicy,
+    Demonstration,
+    Evaluation,
+    InputError,
+    LearnerState,
+    Plan,
+    Target,
+    TaskModel,
+    TrialRecord,
+)
+
+
+def _atomic_write(path: Path, write) -> None:
+    """Write through a temporary file in the same folder, then rename over `path`."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            write(handle)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_bytes(path: Path, data: bytes) -> None:
+    """Atomically write a file."""
+    _atomic_write(path, lambda f: f.write(data))
+
+
+def write_text(path: Path, text: str) -> None:
+    """Atomically write a text file."""
+    write_bytes(path, text.encode())
+
+
+def write_json(path: Path, value: Any) -> None:
+    """Atomically write JSON (NaN becomes null)."""
+    write_text(path, json.dumps(_jsonable(value), indent=2, sort_keys=False) + "\n")
+
+
+def read_json(path: Path) -> Any:
+    """Read a JSON file written by `write_json`."""
+    return json.loads(Path(path).read_text())
+
+
+def write_npz(path: Path, **arrays: Any) -> None:
+    """Atomically write arrays to an `.npz`."""
+    _atomic_write(path, lambda f: np.savez(f, **{k: np.asarray(v) for k, v in arrays.items()}))
+
+
+def read_npz(path: Path) -> dict[str, np.ndarray]:
+    """Read an `.npz` without pickle."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, ValueError) as error:
+        raise InputError(f"{path}: not a readable .npz of arrays ({error})") from None
+
+
+def _jsonable(value: Any) -> Any:
+    """Plain JSON types for dataclasses, numpy scalars/arrays and NaN."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return _jsonable(dataclasses.asdict(value))
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return _jsonable(value.item())
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
+
+
+def save_demonstration(path: Path, demo: Demonstration) -> None:
+    """Write an ingested demonstration."""
+    write_npz(path, source=demo.source, t=demo.t, states=demo.states, accel=demo.accel,
+              transition=demo.transition)
+
+
+def load_demonstration(path: Path) -> Demonstration:
+    """Read an ingested demonstration."""
+    d = read_npz(path)
+    return Demonstration(source=str(d["source"]), t=d["t"], states=d["states"], accel=d["accel"],
+                         transition=int(d["transition"]))
+
+
+def save_plan(path: Path, plan: Plan) -> None:
+    """Write a plan with its target."""
+    write_npz(path, kind=plan.kind, accel=plan.accel, states=plan.states,
+              target_states=plan.target.states, delta_theta=plan.target.delta_theta,
+              c=plan.target.c, knots=plan.knots, cost=plan.cost, iterations=plan.iterations,
+              reaches_capture=plan.reaches_capture)
+
+
+def load_plan(path: Path) -> Plan:
+    """Read a plan."""
+    d = read_npz(path)
+    target = Target(states=d["target_states"], delta_theta=float(d["delta_theta"]),
+                    c=float(d["c"]))
+    return Plan(kind=str(d["kind"]), accel=d["accel"], states=d["states"], target=target,
+                knots=d["knots"], cost=float(d["cost"]), iterations=int(d["iterations"]),
+                reaches_capture=bool(d["reaches_capture"]))
+
+
+def save_record(path: Path, record: TrialRecord) -> None:
+    """Write a trial record."""
+    write_npz(path, **record.arrays())
+
+
+def load_record(path: Path) -> TrialRecord:
+    """Read a trial record."""
+    d = read_npz(path)
+    fields = {f.name for f in dataclasses.fields(TrialRecord)}
+    values = {k: d[k] for k in fields}
+    values["switch_frame"] = int(values["switch_frame"])
+    values["open_loop_frames"] = int(values["open_loop_frames"])
+    return TrialRecord(**values)
+
+
+def load_model(path: Path) -> TaskModel:
+    """Read a task model from its JSON."""
+    d = read_json(path)["task_model"]
+    return TaskModel(**d)
+
+
+def load_balance(path: Path) -> BalancePolicy:
+    """Read the balance policy from the model JSON."""
+    d = read_json(path)["balance"]
+    return BalancePolicy(coefficients=np.array(d["coefficients"]), gain=np.array(d["gain"]))
+
+
+def load_evaluation(path: Path) -> Evaluation:
+    """Read an evaluation."""
+    d = read_json(path)
+    return Evaluation(**{f.name: d[f.name] for f in dataclasses.fields(Evaluation)})
+
+
+def load_learner(path: Path) -> LearnerState:
+    """Read the learner state carried between trials."""
+    return LearnerState(**read_json(path))

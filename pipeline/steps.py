@@ -1,0 +1,287 @@
+"""The stages as steps on a job directory: read inputs, call the stage, write outputs.
+
+One code path serves the in-process trial loop (`pipeline.run`) and the DVC stage entry points
+(`pipeline.dvc_stages`), so both give identical numbers. Layout of a job directory:
+
+    demo/demonstration.csv, demo/balancing.csv   the recorded demonstrations (synthetic ones)
+    ingest/demonstration.npz, ingest/balancing.npz
+    trials/0/learner.json, trials/0/database.npz  the state before trial 1
+    trials/K/model.json, plan.npz, record.npz, evaluation.json, learner.json, database.npz
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io
+from pipeline.config import PROJECT_ROOT, Config
+from pipeline.vocabulary import FRAME_DT, InputError, LearnerState
+
+DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
+
+
+def rng_for(config: Config, stream: int, index: int = 0) -> np.random.Generator:
+    """A random generator determined by the config's seed, a stream and an index."""
+    return np.random.default_rng([config.seed, stream, index])
+
+
+def trial_dir(job: Path, k: int) -> Path:
+    """Folder of trial k (0 holds the state before trial 1)."""
+    return Path(job) / "trials" / str(k)
+
+
+def _resolve(path: str) -> Path:
+    """A user path, relative to the project root when not absolute."""
+    p = Path(path)
+    return p if p.is_absolute() else PROJECT_ROOT / p
+
+
+def _write_recording(path: Path, recording) -> None:
+    """The documented CSV format: header t,theta,x; s, rad, m."""
+    rows = np.column_stack([recording.t, recording.theta, recording.x])
+    lines = ["t,theta,x"] + [f"{t:.6f},{th:.6f},{x:.6f}" for t, th, x in rows]
+    io.write_text(path, "\n".join(lines) + "\n")
+
+
+def _copy_user_file(source: str, target: Path) -> None:
+    """Copy a user's recording into the job (ingestion then validates it)."""
+    path = _resolve(source)
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise InputError(f"{path}: cannot read the demonstration ({error.strerror})") from None
+    io.write_bytes(target, data)
+
+
+def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
+    """The demonstration files in `job/demo/`: the user's, or the synthetic demonstrator's."""
+    from stages.ingest.demonstrator import demonstrate_balancing, demonstrate_swing_up
+
+    d, human = config.demo, config.demo.demonstrator
+    swing_path = Path(job) / "demo" / "demonstration.csv"
+    balance_path = Path(job) / "demo" / "balancing.csv"
+    if d.path:
+        _copy_user_file(d.path, swing_path)
+    if d.balance_path:
+        _copy_user_file(d.balance_path, balance_path)
+    if not d.path:
+        rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
+                                   human.balance_after_s, human.angle_noise_rad,
+                                   human.position_noise_m, rng_for(config, DEMO_SEED, 0))
+        _write_recording(swing_path, rec)
+    if not d.balance_path:
+        rec = demonstrate_balancing(human.balance_length_m, human.balance_data_s,
+                                    human.balance_push_rad_s, human.balance_hand_noise_m_s2,
+                                    human.angle_noise_rad, human.position_noise_m,
+                                    rng_for(config, DEMO_SEED, 1))
+        _write_recording(balance_path, rec)
+    return swing_path, balance_path
+
+
+def ingest(config: Config, job: Path, swing_path: Path, balance_path: Path) -> None:
+    """Stage `ingest` on files: the demonstration, the balancing data, the initial state."""
+    from stages.ingest import ingest_balancing, ingest_demonstration
+
+    demo = ingest_demonstration(swing_path, config.capture.angle_rad,
+                                config.capture.velocity_rad_s, config.smoothing.swing)
+    balancing = ingest_balancing(balance_path, config.smoothing.balance)
+    job = Path(job)
+    io.save_demonstration(job / "ingest" / "demonstration.npz", demo)
+    io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
+                 states=balancing.states, accel=balancing.accel)
+    start = trial_dir(job, 0)
+    io.write_npz(start / "database.npz", rows=np.empty((0, 6)))
+    io.write_json(start / "learner.json", LearnerState())
+
+
+def _previous(job: Path, k: int) -> LearnerState:
+    """The learner state after trial k-1."""
+    return io.load_learner(trial_dir(job, k - 1) / "learner.json")
+
+
+def trial_needed(config: Config, job: Path, k: int) -> bool:
+    """Trial k runs unless an earlier trial succeeded or k is beyond trials.max."""
+    return k <= config.trials.max and not _previous(job, k).succeeded
+
+
+def _skip(path: Path) -> None:
+    """Mark an output of a trial that did not run (DVC needs every declared output)."""
+    if path.suffix == ".npz":
+        io.write_npz(path, skipped=True)
+    else:
+        io.write_json(path, {"skipped": True})
+
+
+def fit(config: Config, job: Path, k: int) -> None:
+    """Stage `fit` on files: task model from all trials so far, balance policy (Eq. 3-5)."""
+    from pipeline.vocabulary import BalanceData
+    from stages.fit import fit_balance, fit_task_model
+
+    out = trial_dir(job, k) / "model.json"
+    if not trial_needed(config, job, k):
+        return _skip(out)
+    rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+    model = fit_task_model(config.model.kind, rows, config.model.angle_at)
+    b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
+    balance = fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
+                          list(config.balance.q), config.balance.r)
+    io.write_json(out, {"task_model": model, "balance": balance})
+
+
+def planner_settings(config: Config):
+    """The planner's settings from the config."""
+    from stages.plan import PlannerSettings
+
+    p = config.planner
+    return PlannerSettings(
+        knot_spacing_frames=p.knot_spacing_frames, weights=np.array(p.weights.as_list()),
+        control_weight=p.control_weight,
+        transition_weights=np.array(p.transition_weights.as_list()),
+        workspace_m=config.robot.hand.workspace_m, workspace_margin_m=p.workspace_margin_m,
+        workspace_weight=p.workspace_weight, accel_limit=config.robot.hand.accel_limit_m_s2,
+        max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
+        capture_velocity=config.capture.velocity_rad_s,
+    )
+
+
+def plan(config: Config, job: Path, k: int) -> None:
+    """Stage `plan` on files: imitation on trial 1, then the optimised swing-up."""
+    from stages.plan import adjusted_target, imitation_plan, plan_swing_up
+
+    out = trial_dir(job, k) / "plan.npz"
+    if not trial_needed(config, job, k):
+        return _skip(out)
+    demo = io.load_demonstration(Path(job) / "ingest" / "demonstration.npz")
+    learner = _previous(job, k)
+    target = adjusted_target(demo, learner.delta_theta, learner.c)
+    model = io.load_model(trial_dir(job, k) / "model.json")
+    if model.n_frames == 0:
+        result = imitation_plan(demo, target)
+    else:
+        start = np.array([-np.pi, 0.0, 0.0, 0.0])
+        result = plan_swing_up(model, target, demo, start, planner_settings(config))
+    io.save_plan(out, result)
+
+
+def execute(config: Config, job: Path, k: int) -> None:
+    """Stage `execute` on files: run the plan on the MuJoCo robot."""
+    from stages.execute import ExecutionSettings
+    from stages.execute import execute as run_trial
+
+    out = trial_dir(job, k) / "record.npz"
+    if not trial_needed(config, job, k):
+        return _skip(out)
+    the_plan = io.load_plan(trial_dir(job, k) / "plan.npz")
+    balance = io.load_balance(trial_dir(job, k) / "model.json")
+    settings = ExecutionSettings(
+        capture_angle=config.capture.angle_rad, capture_velocity=config.capture.velocity_rad_s,
+        balance_s=config.success.hold_s + 1.5,
+    )
+    record = run_trial(config.robot, the_plan.accel, balance, settings,
+                       rng_for(config, TRIAL_SEED, k))
+    io.save_record(out, record)
+
+
+def evaluate(config: Config, job: Path, k: int) -> None:
+    """Stage `evaluate` on files: verdict, next learner state, training database."""
+    from stages.evaluate import (
+        AdjustSettings,
+        EvaluationSettings,
+        evaluate_trial,
+        next_learner_state,
+    )
+    from stages.fit import training_rows
+
+    folder = trial_dir(job, k)
+    previous_db = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+    if not trial_needed(config, job, k):
+        _skip(folder / "evaluation.json")
+        io.write_json(folder / "learner.json", _previous(job, k))
+        io.write_npz(folder / "database.npz", rows=previous_db)
+        return
+    p = config.planner
+    record = io.load_record(folder / "record.npz")
+    the_plan = io.load_plan(folder / "plan.npz")
+    model = io.load_model(folder / "model.json")
+    evaluation = evaluate_trial(record, the_plan, EvaluationSettings(
+        hold_s=config.success.hold_s, success_angle=config.success.angle_rad,
+        capture_angle=config.capture.angle_rad, weights=np.array(p.weights.as_list()),
+        control_weight=p.control_weight,
+        transition_weights=np.array(p.transition_weights.as_list()),
+    ))
+    a = config.adjust
+    learner = next_learner_state(
+        _previous(job, k), k, the_plan.kind, model, record, evaluation,
+        AdjustSettings(a.strategy, a.initial, a.step, a.stall.min_height_gain,
+                       a.stall.min_parameter_change),
+        config.capture.angle_rad,
+    )
+    io.write_json(folder / "evaluation.json", evaluation)
+    io.write_json(folder / "learner.json", learner)
+    rows = training_rows(record, config.smoothing.swing)
+    io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
+
+
+def trial_summary(config: Config, job: Path, k: int) -> dict | None:
+    """The per-trial entry of summary.json, or None if trial k did not run."""
+    folder = trial_dir(job, k)
+    if not (folder / "evaluation.json").exists():
+        return None
+    evaluation = io.read_json(folder / "evaluation.json")
+    if evaluation.get("skipped"):
+        return None
+    model = io.read_json(folder / "model.json")["task_model"]
+    the_plan = io.load_plan(folder / "plan.npz")
+    return {
+        "trial": k, "kind": the_plan.kind, "success": evaluation["success"],
+        "outcome": evaluation["outcome"], "max_height": evaluation["max_height"],
+        "alpha1": model["alpha1"], "alpha2": model["alpha2"],
+        "delta_theta": the_plan.target.delta_theta, "c": the_plan.target.c,
+        "cost": evaluation["cost"], "plan_cost": None if np.isnan(the_plan.cost) else the_plan.cost,
+        "transition_deviation": evaluation["transition_deviation"],
+        "balanced_s": evaluation["balanced_s"],
+        "stalled": next((h["stalled"] for h in io.read_json(folder / "learner.json")["history"]
+                         if h["trial"] == k), False),
+        "plan_reaches_capture": the_plan.reaches_capture,
+    }
+
+
+def summarize(config: Config, job: Path, n_trials: int) -> dict:
+    """summary.json and the DVC metrics file of a job from its trial folders."""
+    trials = [s for k in range(1, n_trials + 1) if (s := trial_summary(config, job, k))]
+    success = next((t["trial"] for t in trials if t["success"]), None)
+    summary = {
+        "config": config.as_dict(), "config_digest": config.digest(),
+        "success": success is not None, "trials_to_success": success, "trials": trials,
+    }
+    job = Path(job)
+    io.write_json(job / "summary.json", summary)
+    last = trials[-1] if trials else {}
+    io.write_json(job / "metrics.json", {
+        "success": summary["success"], "trials_to_success": success,
+        "trials_run": len(trials), "final_max_height": last.get("max_height"),
+        "final_alpha1": last.get("alpha1"), "final_alpha2": last.get("alpha2"),
+        "final_delta_theta": last.get("delta_theta"),
+        "imitation_max_height": trials[0]["max_height"] if trials else None,
+    })
+    return summary
+
+
+def run_trials(config: Config, job: Path) -> dict:
+    """The trial loop (§6): fit -> plan -> execute -> evaluate until success or trials.max."""
+    job = Path(job)
+    swing_path, balance_path = demonstrate(config, job)
+    ingest(config, job, swing_path, balance_path)
+    for k in range(1, config.trials.max + 1):
+        fit(config, job, k)
+        plan(config, job, k)
+        execute(config, job, k)
+        evaluate(config, job, k)
+        if _previous(job, k + 1).succeeded:
+            break
+    return summarize(config, job, config.trials.max)
+
+
+__all__ = ["FRAME_DT", "InputError", "run_trials", "summarize"]

@@ -1,0 +1,72 @@
+"""Task conventions shared by the stages: angles, height, the capture region and Eq. 6.
+
+theta = 0 is upright, theta = -pi hanging (§2); the balance controller takes over in the
+capture region (§5); the reward is the deviation from the demonstration plus effort (Eq. 6).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.vocabulary import THETA, THETA_DOT
+
+
+def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
+    """Angle from upright wrapped to [-pi, pi)."""
+    return (np.asarray(theta) + np.pi) % (2 * np.pi) - np.pi
+
+
+def height_fraction(theta: np.ndarray | float) -> np.ndarray | float:
+    """Height of the pendulum tip as a fraction: 0 hanging, 0.5 horizontal, 1 upright."""
+    return (1.0 + np.cos(theta)) / 2.0
+
+
+def in_capture_region(
+    states: np.ndarray, angle_rad: float, velocity_rad_s: float
+) -> np.ndarray | bool:
+    """§5: within `angle_rad` of upright, |theta_dot| below `velocity_rad_s`, moving upright.
+
+    The paper's rule also admits states moving away from upright; LQR catches those only by
+    running the hand into the workspace limit, so theta * theta_dot <= 0 is required too.
+    """
+    states = np.asarray(states)
+    theta = wrap_angle(states[..., THETA])
+    theta_dot = states[..., THETA_DOT]
+    return (
+        (np.abs(theta) < angle_rad)
+        & (np.abs(theta_dot) < velocity_rad_s)
+        & (theta * theta_dot <= 0.0)
+    )
+
+
+def eq6_residuals(
+    states: np.ndarray,
+    accel: np.ndarray,
+    target: np.ndarray,
+    weights: np.ndarray,
+    control_weight: float,
+    transition_weights: np.ndarray,
+) -> np.ndarray:
+    """Residuals whose squared sum is the Eq. 6 cost with diagonal weights.
+
+    `states` and `target` are frames 0..N, `accel` frames 0..N-1; the last frame (the planned
+    transition to balance) is weighted by `transition_weights` on top of `weights`.
+    """
+    deviation = states[1:] - target[1:]
+    tracked = deviation * np.sqrt(weights)
+    terminal = deviation[-1] * np.sqrt(transition_weights)
+    effort = accel * np.sqrt(control_weight)
+    return np.concatenate([tracked.ravel(), terminal, effort])
+
+
+def eq6_cost(
+    states: np.ndarray,
+    accel: np.ndarray,
+    target: np.ndarray,
+    weights: np.ndarray,
+    control_weight: float,
+    transition_weights: np.ndarray,
+) -> float:
+    """The Eq. 6 cost sum_k (x_k - x^d_k)^T W (x_k - x^d_k) + R u_k^2 (+ transition term)."""
+    residuals = eq6_residuals(states, accel, target, weights, control_weight, transition_weights)
+    return float(residuals @ residuals)

@@ -1,0 +1,162 @@
+"""Shared vocabulary: the typed values that flow between stages.
+
+Conventions are the paper's (Eq. 1, Eq. 6): theta = 0 is upright and the pendulum starts hanging
+at theta = -pi; the state is (theta, theta_dot, x, x_dot); the control is u = x_ddot, the hand's
+horizontal acceleration. Angles are unwrapped (continuous), so a swing-up from -pi ends near 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+THETA, THETA_DOT, X, X_DOT = 0, 1, 2, 3
+STATE_NAMES = ("theta", "theta_dot", "x", "x_dot")
+GRAVITY = 9.81
+FRAME_DT = 1.0 / 60.0  # the vision and control rate of the paper (60 Hz)
+
+
+class InputError(ValueError):
+    """Bad user input (file or config value): reported as one line, exit status 2."""
+
+
+@dataclass(frozen=True)
+class Demonstration:
+    """An ingested demonstration (§2): smoothed states at 60 Hz and its swing-up segment.
+
+    `states[k]` is (theta, theta_dot, x, x_dot) at `t[k]`, `accel[k]` the hand acceleration;
+    frames `0 .. transition` are the swing-up, the rest is the demonstrator's balancing.
+    """
+
+    source: str
+    t: np.ndarray
+    states: np.ndarray
+    accel: np.ndarray
+    transition: int
+
+    @property
+    def swing_states(self) -> np.ndarray:
+        """States of the swing-up segment, frames 0..transition inclusive."""
+        return self.states[: self.transition + 1]
+
+    @property
+    def swing_accel(self) -> np.ndarray:
+        """Hand accelerations applied over the swing-up segment (one per frame step)."""
+        return self.accel[: self.transition]
+
+
+@dataclass(frozen=True)
+class BalanceData:
+    """Balancing data (§5): smoothed states and hand accelerations near upright."""
+
+    source: str
+    states: np.ndarray
+    accel: np.ndarray
+
+
+@dataclass(frozen=True)
+class BalancePolicy:
+    """The balance primitive (§5): the local linear model (Eq. 3) and its LQR gain (Eq. 5).
+
+    `coefficients` predict theta_dot[k+1] from (theta, theta_dot, x, x_dot, x_ddot);
+    the policy is u = -gain @ state.
+    """
+
+    coefficients: np.ndarray
+    gain: np.ndarray
+
+
+@dataclass(frozen=True)
+class TaskModel:
+    """A learned swing-up task model. Parametric: Eq. 1 with (alpha1, alpha2).
+
+    `n_frames` is how many robot frames it was fitted on (0 before any trial); `angle_at`
+    where in the frame Eq. 1's angle terms are evaluated ("mid_frame" or "frame_start").
+    """
+
+    kind: str
+    alpha1: float | None
+    alpha2: float | None
+    n_frames: int
+    angle_at: str = "mid_frame"
+
+
+@dataclass(frozen=True)
+class Target:
+    """The desired swing-up trajectory of the reward (Eq. 6) after task-level adjustments."""
+
+    states: np.ndarray
+    delta_theta: float
+    c: float
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A hand trajectory for one trial: commanded accelerations per 60 Hz frame (§6.1).
+
+    `kind` is "imitation" (the demonstrated hand motion) or "planned"; `states` is what the
+    planner's model predicts (the demonstration for imitation); `cost` the Eq. 6 objective.
+    """
+
+    kind: str
+    accel: np.ndarray
+    states: np.ndarray
+    target: Target
+    knots: np.ndarray
+    cost: float
+    iterations: int
+    reaches_capture: bool
+
+
+@dataclass
+class TrialRecord:
+    """What happened in one executed trial, at the 60 Hz frame rate.
+
+    `true_states` from the physics; `measured` the delayed noisy vision (theta, x) stamped at
+    capture time `measured_t`; `estimated` the Kalman estimate predicted forward to `t`;
+    `commanded` the acceleration sent; `hand_accel` the realised hand acceleration;
+    `mode` 0 open loop, 1 balance; `at_limit` frames where the hand touched its workspace limit.
+    """
+
+    t: np.ndarray
+    true_states: np.ndarray
+    measured_t: np.ndarray
+    measured: np.ndarray
+    estimated: np.ndarray
+    commanded: np.ndarray
+    hand_accel: np.ndarray
+    mode: np.ndarray
+    at_limit: np.ndarray
+    switch_frame: int  # -1 if the balance controller never took over
+    open_loop_frames: int
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """All array fields by name (for saving)."""
+        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The verdict on one trial (§6): success, outcome and the figures a user compares."""
+
+    success: bool
+    outcome: str  # success | undershoot | overshoot | caught_then_lost | workspace_hit
+    max_height: float  # 0 hanging, 0.5 horizontal, 1 upright
+    cost: float  # Eq. 6 on the executed swing-up against the (adjusted) target
+    transition_deviation: float  # |actual - planned| theta at the planned transition [rad]
+    balanced_s: float
+
+
+@dataclass
+class LearnerState:
+    """What carries from one trial to the next: the direct task-level search (§6.3)."""
+
+    delta_theta: float = 0.0
+    c: float = 0.0
+    adjusting: bool = False
+    step: float = 0.0
+    low: float | None = None  # largest value known to undershoot
+    high: float | None = None  # smallest value known to overshoot
+    succeeded: bool = False
+    history: list[dict] = field(default_factory=list)

@@ -1,0 +1,135 @@
+"""Stage `execute`: run one trial on the simulated robot (§3, §5).
+
+The hand follows commanded accelerations open loop (the demonstrated hand motion for
+imitation, the plan afterwards) through an imperfect servo; vision sees (theta, x) at 60 Hz
+with noise and delay; a Kalman filter predicts the present state; when the *estimated* state
+enters the capture region the LQR balance policy (Eq. 5) takes over.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.config import RobotConfig
+from pipeline.task import in_capture_region, wrap_angle
+from pipeline.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
+from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
+from stages.execute.world import World, build_world
+
+# After the open-loop motion, if the balance controller has not taken over, the hand is
+# brought to rest at the centre by a critically damped reference (rad/s).
+PARK_BANDWIDTH = 4.0
+
+
+@dataclass(frozen=True)
+class ExecutionSettings:
+    """How a trial runs: capture region (§5), length of the balancing phase."""
+
+    capture_angle: float
+    capture_velocity: float
+    balance_s: float
+
+
+class HandServo:
+    """PD plus feed-forward of the hand's own mass on an integrated acceleration reference.
+
+    It ignores the pendulum's load, and the actuator adds a first-order lag: the hand does not
+    follow commands exactly, the way a real arm does not.
+    """
+
+    def __init__(self, world: World, robot: RobotConfig) -> None:
+        """Reference starts at the hand's current position, at rest."""
+        self.world, self.mass = world, robot.hand.mass_kg
+        self.kp, self.kv = robot.servo.kp, robot.servo.kv
+        self.position, self.velocity = world.hand_position(), 0.0
+
+    def frame(self, accel: float, seen: list) -> None:
+        """Track a constant commanded acceleration over one 60 Hz frame of physics steps.
+
+        Appends the true (theta, x) after every physics step to `seen` (what a camera could see).
+        """
+        h = self.world.timestep
+        for _ in range(self.world.substeps):
+            force = (self.mass * accel + self.kp * (self.position - self.world.hand_position())
+                     + self.kv * (self.velocity - self.world.hand_velocity()))
+            self.world.set_hand_force(force)
+            self.world.step()
+            self.position += h * self.velocity + 0.5 * h * h * accel
+            self.velocity += h * accel
+            seen.append((self.world.pendulum_angle(), self.world.hand_position()))
+
+
+def execute(
+    robot: RobotConfig,
+    open_loop_accel: np.ndarray,
+    balance: BalancePolicy | None,
+    settings: ExecutionSettings,
+    rng: np.random.Generator,
+    world: World | None = None,
+) -> TrialRecord:
+    """Stage `execute`: one trial from the hanging pendulum; returns everything recorded."""
+    world = world or build_world(robot)
+    world.reset()
+    vision, estimator_cfg = robot.vision, robot.estimator
+    accel_limit = robot.hand.accel_limit_m_s2
+    open_loop = np.clip(np.asarray(open_loop_accel, dtype=float), -accel_limit, accel_limit)
+    n_open = open_loop.size
+    n_frames = n_open + int(round(settings.balance_s / FRAME_DT))
+    delay_steps = int(round(vision.delay_s / world.timestep))
+    commands = CommandHistory(n_frames)
+    start = world.state()
+    estimator = DelayedVisionEstimator(
+        start, estimator_cfg.length_m, delay_steps * world.timestep, vision.angle_noise_rad,
+        vision.position_noise_m, estimator_cfg.angular_accel_noise, estimator_cfg.accel_noise,
+        commands, predict_forward=vision.predict_forward,
+    )
+    servo = HandServo(world, robot)
+    # True (theta, x) at every physics step, so vision can look `delay_steps` into the past;
+    # before the trial the robot was at rest where it starts.
+    history = [tuple(start[[0, 2]])] * (delay_steps + 1)
+
+    t = np.arange(n_frames + 1) * FRAME_DT
+    true_states = np.empty((n_frames + 1, 4))
+    estimated = np.empty((n_frames + 1, 4))
+    measured = np.empty((n_frames + 1, 2))
+    commanded = np.zeros(n_frames)
+    hand_accel = np.zeros(n_frames)
+    mode = np.zeros(n_frames, dtype=np.int8)
+    at_limit = np.zeros(n_frames + 1, dtype=bool)
+    switch = -1
+    limit = world.workspace - 1e-3
+
+    for k in range(n_frames + 1):
+        true_states[k] = world.state()
+        at_limit[k] = abs(true_states[k, 2]) >= limit
+        noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m])
+        measured[k] = np.asarray(history[-1 - delay_steps]) + noise
+        estimator.update(t[k] - delay_steps * world.timestep, measured[k])
+        estimated[k] = estimator.estimate(t[k])
+        if k == n_frames:
+            break
+        if switch < 0 and in_capture_region(estimated[k], settings.capture_angle,
+                                            settings.capture_velocity) and balance is not None:
+            switch = k
+        if switch >= 0:
+            state = estimated[k].copy()
+            state[0] = wrap_angle(state[0])
+            u = float(-balance.gain @ state)
+            mode[k] = 1
+        elif k < n_open:
+            u = open_loop[k]
+        else:
+            u = -PARK_BANDWIDTH**2 * servo.position - 2 * PARK_BANDWIDTH * servo.velocity
+        u = float(np.clip(u, -accel_limit, accel_limit))
+        commanded[k] = u
+        commands.values[k] = u
+        velocity_before = world.hand_velocity()
+        servo.frame(u, history)
+        hand_accel[k] = (world.hand_velocity() - velocity_before) / FRAME_DT
+    return TrialRecord(
+        t=t, true_states=true_states, measured_t=t - delay_steps * world.timestep,
+        measured=measured, estimated=estimated, commanded=commanded, hand_accel=hand_accel,
+        mode=mode, at_limit=at_limit, switch_frame=switch, open_loop_frames=n_open,
+    )

@@ -1,0 +1,114 @@
+"""Stage `fit`: learn the task model (§4) and the balance policy (§5).
+
+Parametric: Eq. 1,
+    theta_dot[k+1] = (1 - a1) theta_dot[k] + a2 (sin theta[k] + u[k] cos theta[k] / g),
+by linear regression on the swing-up segments of all robot trials so far, with the commanded
+hand acceleration as u (so the model absorbs the robot's tracking errors, as the paper notes).
+Balance: a local linear model of the Eq. 3 form fitted to balancing data; its LQR gain from
+`control.dlqr` with the Eq. 4 weights gives the Eq. 5 policy.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+from sklearn.linear_model import LinearRegression
+
+from pipeline.vocabulary import (
+    FRAME_DT,
+    GRAVITY,
+    BalanceData,
+    BalancePolicy,
+    TaskModel,
+    TrialRecord,
+)
+from stages.ingest import smooth
+
+# Columns of a training row: the state and command at frame k, and theta_dot at frame k+1.
+ROW_COLUMNS = ("theta", "theta_dot", "x", "x_dot", "u", "theta_dot_next")
+
+
+def training_rows(record: TrialRecord, lam: float | None = 1e-5) -> np.ndarray:
+    """Regression rows from one trial's swing-up segment, as the robot itself observed it.
+
+    States come from smoothing the trial's vision measurements offline (stamped at capture
+    time, so the delay drops out). Kept: open-loop frames before the balance controller took
+    over, not at the workspace limit, and inside the span the measurements cover. Frames after
+    the switch (or after the pendulum was lost) are left out: the balance controller's large
+    commands are not followed by the hand, and they corrupt the fit.
+    """
+    states_at = _smoothed_states(record, lam)
+    last = record.switch_frame if record.switch_frame >= 0 else record.open_loop_frames
+    covered = record.t + FRAME_DT <= record.measured_t[-1] - 0.05
+    frames = np.arange(min(last, record.commanded.size))
+    keep = frames[covered[frames] & ~record.at_limit[frames] & ~record.at_limit[frames + 1]]
+    if keep.size == 0:
+        return np.empty((0, len(ROW_COLUMNS)))
+    return np.column_stack([states_at[keep], record.commanded[keep], states_at[keep + 1, 1]])
+
+
+def _smoothed_states(record: TrialRecord, lam: float | None) -> np.ndarray:
+    """The trial's states at frame times, estimated offline from its vision measurements."""
+    states, _ = smooth(record.measured_t, record.measured[:, 0], record.measured[:, 1],
+                       at=record.t, lam=lam)
+    return states
+
+
+def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.ndarray:
+    """The angle at which Eq. 1's gravity and hand terms are evaluated for frame k.
+
+    "frame_start" is the paper's literal theta_k. "mid_frame" is theta_k + dt theta_dot_k / 2:
+    at 60 Hz the fast upswing moves theta by up to 0.17 rad in a frame, and the start-of-frame
+    angle biases the regression (measured here: the gravity and hand coefficients come out
+    10% apart when fitted separately), which the planner's sensitivity near upright turns
+    into overshoot; at mid-frame they agree within 4% and trial 2 mostly succeeds.
+    """
+    if angle_at == "mid_frame":
+        return theta + 0.5 * FRAME_DT * theta_dot
+    return theta
+
+
+def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame") -> TaskModel:
+    """Eq. 1 by linear regression (no intercept): a1 from theta_dot, a2 from the gravity term."""
+    theta_dot, u, target = rows[:, 1], rows[:, 4], rows[:, 5]
+    theta = model_angle(rows[:, 0], theta_dot, angle_at)
+    features = np.column_stack([-theta_dot, np.sin(theta) + u * np.cos(theta) / GRAVITY])
+    regression = LinearRegression(fit_intercept=False).fit(features, target - theta_dot)
+    alpha1, alpha2 = (float(v) for v in regression.coef_)
+    return TaskModel(kind="parametric", alpha1=alpha1, alpha2=alpha2, n_frames=int(len(rows)),
+                     angle_at=angle_at)
+
+
+def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame") -> TaskModel:
+    """Stage `fit`: the task model of the configured kind from all training rows so far."""
+    if len(rows) == 0:
+        return TaskModel(kind=kind, alpha1=None, alpha2=None, n_frames=0, angle_at=angle_at)
+    if kind == "parametric":
+        return fit_parametric(rows, angle_at)
+    raise ValueError(f"unknown model kind {kind!r}")
+
+
+def balance_system(coefficients: np.ndarray, dt: float = FRAME_DT) -> tuple[np.ndarray, np.ndarray]:
+    """Discrete (A, B) for (theta, theta_dot, x, x_dot) with Eq. 3 as the theta_dot row.
+
+    The other rows integrate with forward Euler at the 60 Hz frame time; with the paper's Eq. 3
+    coefficients and Eq. 4 weights this reproduces the paper's Eq. 5 gains.
+    """
+    a = np.array([[1.0, dt, 0.0, 0.0], coefficients[:4], [0.0, 0.0, 1.0, dt], [0.0, 0.0, 0.0, 1.0]])
+    b = np.array([[0.0], [coefficients[4]], [0.0], [dt]])
+    return a, b
+
+
+def balance_gain(coefficients: np.ndarray, q: list[float], r: float) -> np.ndarray:
+    """Eq. 5: the LQR gain K (u = -K x) for the Eq. 3 model and Eq. 4 weights (control.dlqr)."""
+    a, b = balance_system(np.asarray(coefficients, dtype=float))
+    gain, _, _ = control.dlqr(a, b, np.diag(q), np.array([[r]]))
+    return np.asarray(gain).ravel()
+
+
+def fit_balance(data: BalanceData, q: list[float], r: float) -> BalancePolicy:
+    """§5: fit Eq. 3 to balancing data by linear regression, then design the Eq. 5 policy."""
+    features = np.column_stack([data.states[:-1], data.accel[:-1]])
+    regression = LinearRegression(fit_intercept=False).fit(features, data.states[1:, 1])
+    coefficients = regression.coef_.astype(float)
+    return BalancePolicy(coefficients=coefficients, gain=balance_gain(coefficients, q, r))

@@ -1,0 +1,189 @@
+"""A synthetic human demonstrator, because we have no recorded human (§2, §5).
+
+The human swings up a *different* pendulum (an ideal point mass of its own length, no friction)
+with a number of pumps, then balances it, and separately balances the robot's pendulum for
+30 s with small perturbations. Both are recorded the way the vision system sees them: pendulum
+angle and hand position only, at 60 Hz, with noise.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from pipeline.task import in_capture_region
+from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
+
+# The human's balance reward: the paper's Eq. 4 weights (its gains resemble the human's, §5).
+HUMAN_BALANCE_Q = np.diag([1200.0, 25.0, 125.0, 50.0])
+HUMAN_BALANCE_R = np.array([[1.5]])
+
+
+@dataclass(frozen=True)
+class Recording:
+    """Positions as the vision system records them: time [s], angle [rad], hand [m]."""
+
+    t: np.ndarray
+    theta: np.ndarray
+    x: np.ndarray
+
+
+def point_mass_dynamics(state: np.ndarray, accel: float, length: float) -> np.ndarray:
+    """Continuous dynamics of an ideal pendulum on a moving hand (the continuous Eq. 1)."""
+    theta, theta_dot, _, x_dot = state
+    theta_ddot = (GRAVITY * np.sin(theta) + accel * np.cos(theta)) / length
+    return np.array([theta_dot, theta_ddot, x_dot, accel])
+
+
+def human_balance_gain(length: float) -> np.ndarray:
+    """The human's balancing feedback: continuous LQR on the linearised upright pendulum."""
+    a = np.array(
+        [[0, 1, 0, 0], [GRAVITY / length, 0, 0, 0], [0, 0, 0, 1], [0, 0, 0, 0]], dtype=float
+    )
+    b = np.array([[0.0], [1.0 / length], [0.0], [1.0]])
+    gain, _, _ = control.lqr(a, b, HUMAN_BALANCE_Q, HUMAN_BALANCE_R)
+    return np.asarray(gain).ravel()
+
+
+def _simulate(fun, state0, t_end: float, max_step: float = 1e-3):
+    """Integrate a closed-loop or open-loop ODE with dense output."""
+    return solve_ivp(fun, (0.0, t_end), state0, dense_output=True, rtol=1e-9, atol=1e-9,
+                     max_step=max_step)
+
+
+def energy_swing_up(length: float, accel_max: float, kick_sign: float, horizon: float = 6.0):
+    """A human-like swing-up: pump energy towards the upright's, keep the hand near centre.
+
+    The hand acceleration u = a_max tanh(-k E theta_dot cos(theta) / a_max) raises the energy
+    E = l^2 theta_dot^2 / 2 + g l (cos(theta) - 1) towards 0 (upright at rest), since
+    dE/dt = l theta_dot u cos(theta); a short kick starts the swing; a weak PD keeps the hand
+    near the centre. Integration stops where the capture region of §5 is entered.
+    """
+    kick_s, energy_gain, centre_kp, centre_kv = 0.2, 40.0, 10.0, 6.0
+
+    def accel(t: float, s: np.ndarray) -> float:
+        theta, theta_dot, x, x_dot = s
+        if t < kick_s:
+            return kick_sign * accel_max * np.sin(np.pi * t / kick_s)
+        energy = 0.5 * length**2 * theta_dot**2 + GRAVITY * length * (np.cos(theta) - 1.0)
+        pump = accel_max * np.tanh(-energy_gain * energy * theta_dot * np.cos(theta) / accel_max)
+        return pump - centre_kp * x - centre_kv * x_dot
+
+    def captured(t: float, s: np.ndarray) -> float:
+        return 1.0 if in_capture_region(s, 0.5, 3.0) else -1.0
+
+    captured.terminal = True
+    return solve_ivp(
+        lambda t, s: point_mass_dynamics(s, accel(t, s), length),
+        (0.0, horizon), np.array([-np.pi, 0.0, 0.0, 0.0]), events=captured,
+        dense_output=True, rtol=1e-8, atol=1e-8, max_step=2e-3,
+    )
+
+
+def design_swing_up(pumps: int, length: float, hand_range: float):
+    """The human's swing-up with `pumps` half swings before the final rise to theta = 0.
+
+    The human pumps as hard as needed and no harder: the largest pumping acceleration (from a
+    fixed grid, so the result is deterministic) that gives the asked number of pumps, ends
+    rising towards 0 from below, and keeps the hand within `hand_range`.
+    """
+    # At theta = -pi a positive hand acceleration swings the pendulum to theta < -pi: one pump
+    # (one back-swing) starts that way, two pumps start the other way.
+    kick_sign = 1.0 if pumps % 2 else -1.0
+    for accel_max in np.arange(16.0, 2.0, -0.25):
+        sol = energy_swing_up(length, float(accel_max), kick_sign)
+        end = sol.y[:, -1]
+        if (sol.status == 1 and abs(end[0]) < 1.0 and count_half_swings(sol.y[0]) == pumps
+                and np.abs(sol.y[2]).max() <= hand_range):
+            return sol
+    raise InputError(
+        f"demo.demonstrator: no {pumps}-pump swing-up of a {length} m pendulum keeps the hand "
+        f"within {hand_range} m: change length_m or hand_range_m"
+    )
+
+
+def count_half_swings(theta: np.ndarray) -> int:
+    """Turning points of the pendulum before it reaches the top (pumps of the swing-up)."""
+    velocity = np.diff(theta)
+    moving = velocity[np.abs(velocity) > 1e-4]
+    return int(np.sum(np.diff(np.sign(moving)) != 0))
+
+
+def _record(t: np.ndarray, theta: np.ndarray, x: np.ndarray, angle_noise: float,
+            position_noise: float, rng: np.random.Generator) -> Recording:
+    """Sample as the vision system does: positions only, with measurement noise."""
+    return Recording(
+        t=t,
+        theta=theta + rng.normal(0.0, angle_noise, t.size),
+        x=x + rng.normal(0.0, position_noise, t.size),
+    )
+
+
+def demonstrate_swing_up(
+    pumps: int,
+    length: float,
+    hand_range: float,
+    balance_after: float,
+    angle_noise: float,
+    position_noise: float,
+    rng: np.random.Generator,
+) -> Recording:
+    """A recorded human swing-up with `pumps` pumps, then `balance_after` s of balancing."""
+    swing = design_swing_up(pumps, length, hand_range)
+    duration = swing.t[-1]
+    gain = human_balance_gain(length)
+    balance = _simulate(
+        lambda t, s: point_mass_dynamics(s, float(-gain @ s), length), swing.y[:, -1],
+        max(balance_after, FRAME_DT),
+    )
+    n_frames = int(np.floor((duration + balance_after) / FRAME_DT)) + 1
+    t = np.arange(n_frames) * FRAME_DT
+    states = np.where(t <= duration, swing.sol(np.minimum(t, duration)),
+                      balance.sol(np.clip(t - duration, 0.0, balance.t[-1])))
+    return _record(t, states[0], states[2], angle_noise, position_noise, rng)
+
+
+def demonstrate_balancing(
+    length: float,
+    duration: float,
+    push_std: float,
+    hand_noise_std: float,
+    angle_noise: float,
+    position_noise: float,
+    rng: np.random.Generator,
+) -> Recording:
+    """§5: the human balancing a pendulum for `duration` s with an unsteady hand.
+
+    On top of the balancing feedback the human's hand wavers: a smooth random acceleration,
+    a sum of sinusoids of 0.2-3 Hz with total std `hand_noise_std`. The wavering is what lets a
+    regression tell the hand's effect apart from the state's (pure feedback data are
+    collinear); being smooth, and measured (it is part of the hand's motion), it leaves no
+    unmodelled disturbance for a 60 Hz regression to confuse with the state. Occasional small
+    pushes (std `push_std` of angular velocity, every 2 s) keep the pendulum moving.
+    """
+    gain = human_balance_gain(length)
+    n_tones = 12
+    freq = rng.uniform(0.2, 3.0, n_tones)
+    phase = rng.uniform(0.0, 2 * np.pi, n_tones)
+    amplitude = hand_noise_std * np.sqrt(2.0 / n_tones)
+    push_every = 2.0
+    pushes = rng.normal(0.0, push_std, int(np.ceil(duration / push_every)))
+
+    def wavering(time: float, s: np.ndarray) -> np.ndarray:
+        wobble = amplitude * np.sum(np.sin(2 * np.pi * freq * time + phase))
+        return point_mass_dynamics(s, float(-gain @ s) + wobble, length)
+
+    t = np.arange(int(round(duration / FRAME_DT))) * FRAME_DT
+    state, pieces = np.zeros(4), []
+    for i, push in enumerate(pushes):
+        state = state + np.array([0.0, push, 0.0, 0.0])
+        sol = solve_ivp(wavering, (i * push_every, (i + 1) * push_every), state,
+                        dense_output=True, rtol=1e-8, atol=1e-10, max_step=FRAME_DT)
+        pieces.append(sol)
+        state = sol.y[:, -1]
+    index = np.minimum((t / push_every).astype(int), len(pieces) - 1)
+    states = np.stack([pieces[i].sol(time) for i, time in zip(index, t, strict=True)], axis=1)
+    return _record(t, states[0], states[2], angle_noise, position_noise, rng)

@@ -33,8 +33,8 @@ demo:
   balance_path: null
   demonstrator:
     pumps: 1
-    length_m: 0.25
-    hand_range_m: 0.35
+    length_m: 0.18
+    hand_range_m: 0.4
     balance_after_s: 2.0
     balance_data_s: 30.0
     balance_length_m: 0.29

@@ -115,8 +115,8 @@ class RobotConfig:
 @dataclass
 class DemonstratorConfig:
     pumps: int = 1
-    length_m: float = 0.25
-    hand_range_m: float = 0.35
+    length_m: float = 0.18
+    hand_range_m: float = 0.4
     balance_after_s: float = 2.0
     balance_data_s: float = 30.0
     balance_length_m: float = 0.29

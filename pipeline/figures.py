@@ -23,8 +23,8 @@ import numpy as np
 from pipeline import io
 from pipeline.vocabulary import FRAME_DT, THETA, X
 
-DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8}
-IMITATION_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.6}
+DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8, "zorder": 4}
+IMITATION_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.6, "zorder": 3}
 TRIAL_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown",
                 "tab:pink", "tab:olive", "tab:cyan")
 REFERENCE_STYLE = {"color": "0.6", "linewidth": 0.8, "linestyle": "-", "zorder": 0}
@@ -73,10 +73,21 @@ def _save(fig, path: Path) -> None:
     try:
         with os.fdopen(fd, "wb") as handle:
             fig.savefig(handle, format="png", dpi=DPI)
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600; a figure is for everyone to read
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _job_name(job: Path, summary: dict) -> str:
+    """The job's name from its config choices (as Config.job_name), else the folder name."""
+    try:
+        c = summary["config"]
+        parts = [c["model"]["kind"], c["demo"]["name"], c["adjust"]["strategy"], c["robot"]["name"]]
+        return "-".join(str(p) for p in parts) + f"-seed{c['seed']}"
+    except (KeyError, TypeError):
+        return Path(job).name
 
 
 def _new_figure(size: tuple[float, float]):
@@ -120,12 +131,13 @@ def write_figures(job: Path, trials: list[int]) -> list[Path]:
     workspace = _workspace(summary)
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
     ran = _ran(job, trials)
-    written = [_learning_figure(job, ran, demo, workspace)]
+    written = [_learning_figure(job, ran, demo, workspace, _job_name(job, summary))]
     written += [_trial_figure(job, k, demo, workspace) for k in ran]
     return written
 
 
-def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None) -> Path:
+def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None,
+                     name: str) -> Path:
     """The learning figure: demonstration dotted, imitation dashed, later trials solid."""
     fig, ax_x, ax_theta = _new_figure((10.0, 6.5))
     ax_x.plot(demo.t, demo.states[:, X], label="demonstration", **DEMO_STYLE)
@@ -146,7 +158,7 @@ def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None) -
         ax_theta.plot(record.t, record.true_states[:, THETA], **style)
         theta_max = max(theta_max, float(np.max(record.true_states[:, THETA])))
     _reference_lines(ax_x, ax_theta, workspace, theta_max)
-    ax_x.set_title(f"{job.name}: hand and pendulum motion over the trials")
+    ax_x.set_title(f"{name}: hand and pendulum motion over the trials")
     ax_x.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
     ax_theta.set_xlim(left=0.0)
     path = job / "figures" / "learning.png"
@@ -167,7 +179,7 @@ def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
         (demo.t, demo.states, "demonstration", DEMO_STYLE),
         (target_t, plan.target.states, "target (adjusted)",
          {"color": "tab:green", "linewidth": 0.9}),
-        (plan_t, plan.states, f"planned ({plan.kind})",
+        (plan_t, plan.states, "planned" if plan.kind == "planned" else f"planned ({plan.kind})",
          {"color": "tab:orange", "linestyle": "--", "linewidth": 1.6}),
         (record.t, record.estimated, "estimated", {"color": "tab:purple", "linewidth": 1.0,
                                                    "alpha": 0.4}),

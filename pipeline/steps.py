@@ -46,13 +46,12 @@ def _write_recording(path: Path, recording) -> None:
 
 
 def _copy_user_file(source: str, target: Path) -> None:
-    """Copy a user's recording into the job (ingestion then validates it)."""
+    """Check a user's recording (errors name the user's file), then copy it into the job."""
+    from stages.ingest import read_recording
+
     path = _resolve(source)
-    try:
-        data = path.read_bytes()
-    except OSError as error:
-        raise InputError(f"{path}: cannot read the demonstration ({error.strerror})") from None
-    io.write_bytes(target, data)
+    read_recording(path)
+    io.write_bytes(target, path.read_bytes())
 
 
 def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:

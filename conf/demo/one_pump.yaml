@@ -6,8 +6,8 @@ path: null
 balance_path: null  # 30 s of balancing data, same format; null records the demonstrator
 demonstrator:
   pumps: 1
-  length_m: 0.25  # the human's pendulum: an ideal point mass, no friction
-  hand_range_m: 0.35  # the human keeps the hand within this range
+  length_m: 0.18  # the human's pendulum: an ideal point mass, no friction (a different one)
+  hand_range_m: 0.4  # the human keeps the hand within this range
   balance_after_s: 2.0  # the human keeps balancing this long after the swing-up
   balance_data_s: 30.0
   balance_length_m: 0.29  # balancing data are recorded with the robot's pendulum (§5)

@@ -1,0 +1,117 @@
+"""End to end: the Hydra app, the DVC parameters, determinism and clean errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+
+from pipeline.config import PROJECT_ROOT, compose, validate
+from pipeline.dvc_stages import composed_params
+from pipeline.job import run_job
+
+CONF = str(PROJECT_ROOT / "conf")
+
+
+def test_params_yaml_is_the_composed_conf():
+    """params.yaml (what DVC stages read) equals a fresh compose of conf/."""
+    committed = yaml.safe_load((PROJECT_ROOT / "params.yaml").read_text())
+    assert committed == composed_params()
+
+
+def test_hydra_initialize_composes_every_group_option():
+    """Tests compose configs the lightning-hydra-template way; each shipped option validates."""
+    with initialize_config_dir(CONF, version_base="1.3"):
+        for override in ("adjust=none", "adjust=delta_theta", "tracking=off",
+                         "model=parametric", "demo=one_pump", "robot=default"):
+            config = validate(hydra_compose("config", overrides=[override]))
+            assert config.trials.max == 8
+
+
+def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
+    """Run the Hydra app in a subprocess with outputs under `cwd`."""
+    return subprocess.run(
+        [sys.executable, "-m", "pipeline.run", f"hydra.run.dir={cwd}/job", *args],
+        capture_output=True, text=True, cwd=PROJECT_ROOT, timeout=600,
+    )
+
+
+@pytest.mark.parametrize("override, field", [
+    ("trials.max=0", "trials.max"),
+    ("robot.pendulum.rod_length_m=-0.3", "robot.pendulum.rod_length_m"),
+    ("robot.physics_hz=0", "robot.physics_hz"),
+    ("smoothing.swing=0", "smoothing.swing"),
+])
+def test_impossible_config_value_is_one_line_exit_2(tmp_path, override, field):
+    """A bad value stops before anything runs: one line naming the field, status 2, no job."""
+    result = _run([override], tmp_path)
+    assert result.returncode == 2, result.stderr
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and field in lines[0] and "Traceback" not in result.stderr
+    assert not (tmp_path / "job").exists()
+
+
+def test_malformed_demo_file_is_one_line_exit_2(tmp_path):
+    """A user's broken demonstration names the file, exits 2, leaves no job output."""
+    bad = tmp_path / "demo.csv"
+    bad.write_text("t,theta\n0,1\n")
+    result = _run([f"demo.path={bad}", "tracking=off"], tmp_path)
+    assert result.returncode == 2
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and str(bad) in lines[0] and "x" in lines[0]
+    assert not (tmp_path / "job").exists()
+
+
+@pytest.mark.slow
+def test_default_job_end_to_end_with_tracking(tmp_path):
+    """The default configuration end to end: learns, writes summary, figures, .rrd, MLflow."""
+    from mlflow.tracking import MlflowClient
+
+    uri = f"sqlite:///{tmp_path}/mlflow.db"
+    config = compose(["seed=0", f"tracking.uri={uri}", "tracking.experiment=e2e"])
+    summary = run_job(config, tmp_path / "job")
+    job = tmp_path / "job"
+    on_disk = json.loads((job / "summary.json").read_text())
+    assert on_disk["trials_to_success"] == summary["trials_to_success"]
+    trials = on_disk["trials"]
+    # The paper's lessons: imitation fails and does not get halfway up; planning succeeds fast.
+    assert trials[0]["kind"] == "imitation" and not trials[0]["success"]
+    assert trials[0]["max_height"] < 0.5
+    assert on_disk["success"] and on_disk["trials_to_success"] <= 3
+    assert 0.0 < trials[1]["alpha1"] < 0.02 and 0.5 < trials[1]["alpha2"] < 0.6
+    for key in ("trial", "kind", "success", "outcome", "max_height", "alpha1", "alpha2",
+                "delta_theta", "c", "cost"):
+        assert key in trials[-1]
+    assert (job / "figures" / "learning.png").stat().st_size > 10_000
+    assert (job / "swingup.rrd").stat().st_size > 10_000
+    for t in trials:
+        assert (job / "trials" / str(t["trial"]) / "trial.png").exists()
+    client = MlflowClient(tracking_uri=uri)
+    experiment = client.get_experiment_by_name("e2e")
+    parents = client.search_runs([experiment.experiment_id],
+                                 "tags.model = 'parametric'")
+    parents = [r for r in parents if "mlflow.parentRunId" not in r.data.tags]
+    assert len(parents) == 1
+    children = client.search_runs(
+        [experiment.experiment_id], f"tags.mlflow.parentRunId = '{parents[0].info.run_id}'"
+    )
+    assert len(children) == len(trials)
+    assert {c.data.tags["outcome"] for c in children} == {t["outcome"] for t in trials}
+    assert all("max_height" in c.data.metrics for c in children)
+
+
+@pytest.mark.slow
+def test_same_config_and_seed_give_the_same_numbers(tmp_path):
+    """Determinism: two runs of one config and seed give identical summaries."""
+    from pipeline.steps import run_trials
+
+    config = compose(["seed=3", "tracking=off", "trials.max=3"])
+    first = run_trials(config, tmp_path / "a")
+    second = run_trials(config, tmp_path / "b")
+    assert first["trials"] == second["trials"]

@@ -3,15 +3,15 @@
 # then the report (summary, metrics, figures, Rerun recording, MLflow runs).
 # Stages read params.yaml, the composed conf/ (`dvc exp run -S model=...` recomposes it).
 vars:
-  - trials:
-      - {k: 1, prev: 0}
-      - {k: 2, prev: 1}
-      - {k: 3, prev: 2}
-      - {k: 4, prev: 3}
-      - {k: 5, prev: 4}
-      - {k: 6, prev: 5}
-      - {k: 7, prev: 6}
-      - {k: 8, prev: 7}
+  - trial_chain:
+      "1": {prev: 0}
+      "2": {prev: 1}
+      "3": {prev: 2}
+      "4": {prev: 3}
+      "5": {prev: 4}
+      "6": {prev: 5}
+      "7": {prev: 6}
+      "8": {prev: 7}
 
 stages:
   demonstrate:
@@ -53,9 +53,9 @@ stages:
       - outputs/trials/0
 
   fit:
-    foreach: ${trials}
+    foreach: ${trial_chain}
     do:
-      cmd: python -m pipeline.dvc_stages fit ${item.k}
+      cmd: python -m pipeline.dvc_stages fit ${key}
       deps:
         - pipeline/dvc_stages.py
         - pipeline/steps.py
@@ -75,12 +75,12 @@ stages:
         - balance.r
         - trials.max
       outs:
-        - outputs/trials/${item.k}/model.json
+        - outputs/trials/${key}/model.json
 
   plan:
-    foreach: ${trials}
+    foreach: ${trial_chain}
     do:
-      cmd: python -m pipeline.dvc_stages plan ${item.k}
+      cmd: python -m pipeline.dvc_stages plan ${key}
       deps:
         - pipeline/dvc_stages.py
         - pipeline/steps.py
@@ -91,19 +91,19 @@ stages:
         - stages/plan
         - outputs/ingest/demonstration.npz
         - outputs/trials/${item.prev}/learner.json
-        - outputs/trials/${item.k}/model.json
+        - outputs/trials/${key}/model.json
       params:
         - planner
         - robot.hand
         - capture
         - trials.max
       outs:
-        - outputs/trials/${item.k}/plan.npz
+        - outputs/trials/${key}/plan.npz
 
   execute:
-    foreach: ${trials}
+    foreach: ${trial_chain}
     do:
-      cmd: python -m pipeline.dvc_stages execute ${item.k}
+      cmd: python -m pipeline.dvc_stages execute ${key}
       deps:
         - pipeline/dvc_stages.py
         - pipeline/steps.py
@@ -113,8 +113,8 @@ stages:
         - pipeline/task.py
         - stages/execute
         - outputs/trials/${item.prev}/learner.json
-        - outputs/trials/${item.k}/plan.npz
-        - outputs/trials/${item.k}/model.json
+        - outputs/trials/${key}/plan.npz
+        - outputs/trials/${key}/model.json
       params:
         - seed
         - robot
@@ -122,12 +122,12 @@ stages:
         - success.hold_s
         - trials.max
       outs:
-        - outputs/trials/${item.k}/record.npz
+        - outputs/trials/${key}/record.npz
 
   evaluate:
-    foreach: ${trials}
+    foreach: ${trial_chain}
     do:
-      cmd: python -m pipeline.dvc_stages evaluate ${item.k}
+      cmd: python -m pipeline.dvc_stages evaluate ${key}
       deps:
         - pipeline/dvc_stages.py
         - pipeline/steps.py
@@ -139,9 +139,9 @@ stages:
         - stages/fit
         - outputs/trials/${item.prev}/learner.json
         - outputs/trials/${item.prev}/database.npz
-        - outputs/trials/${item.k}/record.npz
-        - outputs/trials/${item.k}/plan.npz
-        - outputs/trials/${item.k}/model.json
+        - outputs/trials/${key}/record.npz
+        - outputs/trials/${key}/plan.npz
+        - outputs/trials/${key}/model.json
       params:
         - adjust
         - success
@@ -152,9 +152,9 @@ stages:
         - smoothing.swing
         - trials.max
       outs:
-        - outputs/trials/${item.k}/evaluation.json
-        - outputs/trials/${item.k}/learner.json
-        - outputs/trials/${item.k}/database.npz
+        - outputs/trials/${key}/evaluation.json
+        - outputs/trials/${key}/learner.json
+        - outputs/trials/${key}/database.npz
 
   # Outputs are not cached: the run-cache never restores this stage without running it, so
   # MLflow logging and the Rerun recording are never skipped.

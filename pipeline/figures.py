@@ -80,6 +80,11 @@ def _save(fig, path: Path) -> None:
         raise
 
 
+def _range(arrays: list[np.ndarray]) -> tuple[float, float]:
+    """The smallest and largest value over several arrays."""
+    return (float(min(np.min(a) for a in arrays)), float(max(np.max(a) for a in arrays)))
+
+
 def _job_name(job: Path, summary: dict) -> str:
     """The job's name from its config choices (as Config.job_name), else the folder name."""
     try:
@@ -104,15 +109,23 @@ def _new_figure(size: tuple[float, float]):
     return fig, ax_x, ax_theta
 
 
-def _reference_lines(ax_x, ax_theta, workspace: float | None, theta_max: float) -> None:
-    """Horizontal guides: upright (0) and hanging (-pi, and +pi if reached), workspace limits."""
+def _angle_levels(theta_min: float, theta_max: float) -> list[tuple[float, str]]:
+    """Upright (2 pi n) and hanging ((2n+1) pi) angles: 0 and -pi, plus any the data reach."""
+    low = min(-math.pi, theta_min - 0.5)  # a level within 0.5 rad of the data is drawn
+    high = max(0.0, theta_max + 0.5)
+    levels = []
+    for n in range(math.ceil(low / math.pi), math.floor(high / math.pi) + 1):
+        levels.append((n * math.pi, "upright" if n % 2 == 0 else "hanging"))
+    return levels
+
+
+def _reference_lines(ax_x, ax_theta, workspace: float | None, theta_range: tuple[float, float]
+                     ) -> None:
+    """Horizontal guides: upright and hanging angles (unwrapped), the workspace limits."""
     from matplotlib.transforms import blended_transform_factory
 
-    levels = [(0.0, "upright"), (-math.pi, "hanging")]
-    if theta_max > math.pi / 2:
-        levels.append((math.pi, "hanging"))
     text = blended_transform_factory(ax_theta.transAxes, ax_theta.transData)
-    for level, label in levels:
+    for level, label in _angle_levels(*theta_range):
         ax_theta.axhline(level, **REFERENCE_STYLE)
         ax_theta.text(0.995, level, f"{label} ", transform=text, ha="right", va="bottom",
                       fontsize=8, color="0.4")
@@ -142,7 +155,7 @@ def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None,
     fig, ax_x, ax_theta = _new_figure((10.0, 6.5))
     ax_x.plot(demo.t, demo.states[:, X], label="demonstration", **DEMO_STYLE)
     ax_theta.plot(demo.t, demo.states[:, THETA], **DEMO_STYLE)
-    theta_max = float(np.max(demo.states[:, THETA]))
+    theta = [demo.states[:, THETA]]
     later = 0
     for k in ran:
         record = io.load_record(job / "trials" / str(k) / "record.npz")
@@ -156,8 +169,8 @@ def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None,
             later += 1
         ax_x.plot(record.t, record.true_states[:, X], label=label, **style)
         ax_theta.plot(record.t, record.true_states[:, THETA], **style)
-        theta_max = max(theta_max, float(np.max(record.true_states[:, THETA])))
-    _reference_lines(ax_x, ax_theta, workspace, theta_max)
+        theta.append(record.true_states[:, THETA])
+    _reference_lines(ax_x, ax_theta, workspace, _range(theta))
     ax_x.set_title(f"{name}: hand and pendulum motion over the trials")
     ax_x.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
     ax_theta.set_xlim(left=0.0)
@@ -188,7 +201,6 @@ def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
     for t, states, label, style in series:
         ax_x.plot(t, states[:, X], label=label, **style)
         ax_theta.plot(t, states[:, THETA], **style)
-    theta_max = float(max(np.max(s[:, THETA]) for _, s, _, _ in series))
     if record.switch_frame >= 0:
         t_switch = float(record.t[record.switch_frame])
         for ax in (ax_x, ax_theta):
@@ -198,7 +210,7 @@ def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
     if limit.any():
         ax_x.fill_between(record.t, 0, 1, where=limit, transform=ax_x.get_xaxis_transform(),
                           color="tab:red", alpha=0.12, linewidth=0, label="hand at limit")
-    _reference_lines(ax_x, ax_theta, workspace, theta_max)
+    _reference_lines(ax_x, ax_theta, workspace, _range([s[:, THETA] for _, s, _, _ in series]))
     height = evaluation.get("max_height")
     title = (f"trial {k} ({plan.kind}): {evaluation.get('outcome', '?')}"
              + (f", max height {height:.2f}" if isinstance(height, float) else "")

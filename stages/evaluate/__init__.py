@@ -59,14 +59,20 @@ def went_over_the_top(record: TrialRecord, capture_angle: float) -> bool:
 
 
 def evaluate_trial(record: TrialRecord, plan: Plan, settings: EvaluationSettings) -> Evaluation:
-    """Stage `evaluate`: success, outcome, highest point, Eq. 6 cost, transition deviation."""
+    """Stage `evaluate`: success, outcome, highest point, Eq. 6 cost, transition deviation.
+
+    A pendulum that went all the way round before being caught is an overshoot, not a success.
+    """
     balanced = balanced_seconds(record, settings.success_angle)
-    success = balanced >= settings.hold_s - 1e-9
+    before_switch = record.switch_frame if record.switch_frame >= 0 else None
+    looped = went_over_the_top(replace(record, true_states=record.true_states[:before_switch]),
+                               settings.capture_angle)
+    success = balanced >= settings.hold_s - 1e-9 and not looped
     if success:
         outcome = "success"
     elif record.at_limit.any():
         outcome = "workspace_hit"
-    elif record.switch_frame >= 0:
+    elif record.switch_frame >= 0 and not looped:
         outcome = "caught_then_lost"
     elif went_over_the_top(record, settings.capture_angle):
         outcome = "overshoot"

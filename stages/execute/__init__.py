@@ -51,6 +51,7 @@ class HandServo:
         Appends the true (theta, x) after every physics step to `seen` (what a camera could see).
         """
         h = self.world.timestep
+        limit = self.world.workspace
         for _ in range(self.world.substeps):
             force = (self.mass * accel + self.kp * (self.position - self.world.hand_position())
                      + self.kv * (self.velocity - self.world.hand_velocity()))
@@ -58,6 +59,9 @@ class HandServo:
             self.world.step()
             self.position += h * self.velocity + 0.5 * h * h * accel
             self.velocity += h * accel
+            if abs(self.position) > limit:
+                # The controller's own software limit: the reference never leaves the workspace.
+                self.position, self.velocity = float(np.clip(self.position, -limit, limit)), 0.0
             seen.append((self.world.pendulum_angle(), self.world.hand_position()))
 
 

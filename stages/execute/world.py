@@ -23,6 +23,8 @@ def robot_mjcf(robot: RobotConfig) -> str:
     """
     p, hand = robot.pendulum, robot.hand
     lag = robot.servo.lag_s
+    # The actuator's force limit: twice what the hand's own acceleration limit needs.
+    force = 2.0 * hand.mass_kg * hand.accel_limit_m_s2
     dynamics = f'dyntype="filter" dynprm="{lag}"' if lag > 0 else 'dyntype="none"'
     return f"""<mujoco model="swingup_robot">
   <option timestep="{1.0 / robot.physics_hz!r}" integrator="implicitfast" gravity="0 0 -9.81"/>
@@ -30,7 +32,7 @@ def robot_mjcf(robot: RobotConfig) -> str:
   <worldbody>
     <body name="hand" pos="0 0 1">
       <joint name="{SLIDER}" type="slide" axis="1 0 0" limited="true"
-             range="{-hand.workspace_m} {hand.workspace_m}"/>
+             range="{-hand.workspace_m} {hand.workspace_m}" solreflimit="0.004 1"/>
       <geom name="hand" type="box" size="0.04 0.04 0.04" mass="{hand.mass_kg}"/>
       <body name="pendulum">
         <joint name="{HINGE}" type="hinge" axis="0 -1 0" damping="{p.damping_nms}"
@@ -43,7 +45,8 @@ def robot_mjcf(robot: RobotConfig) -> str:
     </body>
   </worldbody>
   <actuator>
-    <general name="{ACTUATOR}" joint="{SLIDER}" {dynamics} gainprm="1" biasprm="0 0 0"/>
+    <general name="{ACTUATOR}" joint="{SLIDER}" {dynamics} gainprm="1" biasprm="0 0 0"
+             forcelimited="true" forcerange="{-force} {force}"/>
   </actuator>
 </mujoco>"""
 

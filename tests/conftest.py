@@ -1,0 +1,86 @@
+"""Shared, expensive fixtures: the composed config, the synthetic demonstration, one job.
+
+Everything here is session-scoped and built once: the seed-0 config, the synthetic
+demonstrator's recordings written to CSV the way `pipeline.steps` writes them, the ingested
+one-pump demonstration, and one full `run_trials` job in a temporary folder.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pipeline.config import Config, compose
+
+CAPTURE = (0.5, 3.0)  # the paper's capture region (§5): 0.5 rad, 3 rad/s
+
+
+def write_csv(path: Path, t, theta, x, header: str = "t,theta,x") -> Path:
+    """A recording in the documented format: header t,theta,x; s, rad, m."""
+    columns = {"t": t, "theta": theta, "x": x}
+    names = header.split(",")
+    rows = np.column_stack([np.asarray(columns[name], dtype=float) for name in names])
+    lines = [header] + [",".join(f"{v:.9f}" for v in row) for row in rows]
+    path = Path(path)
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.fixture(scope="session")
+def csv_writer():
+    """The documented-format CSV writer (a fixture so test modules need not import conftest)."""
+    return write_csv
+
+
+@pytest.fixture(scope="session")
+def config() -> Config:
+    """The default experiment, seed 0 (tracking off: it does not change any number)."""
+    return compose(["seed=0", "tracking=off"])
+
+
+@pytest.fixture(scope="session")
+def demo_files(config, tmp_path_factory) -> tuple[Path, Path]:
+    """The synthetic demonstrator's swing-up and balancing recordings, as the pipeline writes."""
+    from pipeline.steps import demonstrate
+
+    return demonstrate(config, tmp_path_factory.mktemp("demo"))
+
+
+@pytest.fixture(scope="session")
+def demo(config, demo_files):
+    """The ingested synthetic one-pump demonstration."""
+    from stages.ingest import ingest_demonstration
+
+    return ingest_demonstration(demo_files[0], config.capture.angle_rad,
+                                config.capture.velocity_rad_s)
+
+
+@pytest.fixture(scope="session")
+def one_pump_solution(config):
+    """The demonstrator's noise-free one-pump swing-up (the truth behind the recording)."""
+    from stages.ingest.demonstrator import design_swing_up
+
+    human = config.demo.demonstrator
+    return design_swing_up(1, human.length_m, human.hand_range_m)
+
+
+@pytest.fixture(scope="session")
+def clean_recording(config):
+    """A noise-free recorded one-pump demonstration (swing-up then balancing)."""
+    from stages.ingest.demonstrator import demonstrate_swing_up
+
+    human = config.demo.demonstrator
+    return demonstrate_swing_up(1, human.length_m, human.hand_range_m, human.balance_after_s,
+                                0.0, 0.0, np.random.default_rng(0))
+
+
+@pytest.fixture(scope="session")
+def job(config, tmp_path_factory) -> tuple[Path, dict]:
+    """One full trial loop (demonstrate, ingest, fit, plan, execute, evaluate) for seed 0."""
+    from pipeline.steps import run_trials
+
+    folder = tmp_path_factory.mktemp("job")
+    summary = run_trials(config, folder)
+    return folder, summary

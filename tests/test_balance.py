@@ -1,0 +1,102 @@
+"""§5 balance primitive: Eq. 3 model + Eq. 4 weights -> Eq. 5 LQR gain, and the fit of Eq. 3."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pipeline.vocabulary import FRAME_DT, GRAVITY
+from stages.fit import balance_gain, balance_system, fit_balance
+from stages.ingest import ingest_balancing
+from stages.ingest.demonstrator import demonstrate_balancing
+
+PAPER_EQ3 = np.array([0.47, 0.997, 0.0051, 0.0058, 0.052])
+PAPER_EQ4_Q = [1200.0, 25.0, 125.0, 50.0]
+PAPER_EQ4_R = 1.5
+# Eq. 5 reads x_ddot = 55 theta + 10 theta_dot - 6.9 x - 9.3 x_dot; with Eq. 3's signs (a
+# positive hand acceleration speeds theta up) the stabilising gain of u = -K x is:
+PAPER_EQ5_K = np.array([55.0, 10.0, -6.9, -9.3])
+ROBOT_LENGTH = 0.29  # §4: the pendulum length l of Eq. 1
+
+
+def closed_loop_radius(coefficients: np.ndarray, gain: np.ndarray) -> float:
+    """Spectral radius of A - B K for the Eq. 3 model."""
+    a, b = balance_system(np.asarray(coefficients, dtype=float))
+    return float(np.max(np.abs(np.linalg.eigvals(a - b @ gain[None, :]))))
+
+
+def test_paper_eq3_and_eq4_give_the_paper_eq5_gains():
+    gain = balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R)
+    assert gain.shape == (4,)
+    np.testing.assert_allclose(gain, PAPER_EQ5_K, rtol=0.02)
+
+
+def test_paper_eq5_gain_stabilises_the_paper_eq3_model():
+    gain = balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R)
+    assert closed_loop_radius(PAPER_EQ3, gain) < 1.0
+    # Open loop the Eq. 3 pendulum is unstable: the gain is doing the work.
+    assert closed_loop_radius(PAPER_EQ3, np.zeros(4)) > 1.0
+
+
+def test_balance_system_has_eq3_as_theta_dot_row():
+    a, b = balance_system(PAPER_EQ3)
+    np.testing.assert_array_equal(a[1], PAPER_EQ3[:4])
+    assert b[1, 0] == PAPER_EQ3[4]
+    # theta and x integrate their velocities over one 60 Hz frame; x_dot integrates u.
+    assert a[0, 1] == pytest.approx(FRAME_DT) and a[2, 3] == pytest.approx(FRAME_DT)
+    assert b[3, 0] == pytest.approx(FRAME_DT)
+
+
+def _balancing_data(config, tmp_path, csv_writer, noise: bool = True):
+    """30 s of the synthetic human balancing the robot's pendulum, through the CSV reader."""
+    from pipeline.steps import DEMO_SEED, rng_for
+
+    human = config.demo.demonstrator
+    rec = demonstrate_balancing(
+        human.balance_length_m, human.balance_data_s, human.balance_push_rad_s,
+        human.balance_hand_noise_m_s2, human.angle_noise_rad if noise else 0.0,
+        human.position_noise_m if noise else 0.0, rng_for(config, DEMO_SEED, 1),
+    )
+    path = csv_writer(tmp_path / "balancing.csv", rec.t, rec.theta, rec.x)
+    return ingest_balancing(path, lam=1e-3)
+
+
+@pytest.fixture(scope="module")
+def fitted(config, tmp_path_factory, csv_writer):
+    """Eq. 3 fitted on the pipeline's synthetic balancing data (seed 0, conf/demo/one_pump)."""
+    data = _balancing_data(config, tmp_path_factory.mktemp("balance"), csv_writer)
+    assert data.states.shape == (int(round(30.0 / FRAME_DT)), 4)
+    return fit_balance(data, list(config.balance.q), config.balance.r)
+
+
+def test_fitted_eq3_has_the_physical_signs(fitted):
+    theta, theta_dot, _, _, accel = fitted.coefficients
+    assert theta > 0.0  # upright is unstable: gravity speeds a tilted pendulum up
+    assert 0.9 < theta_dot < 1.05  # velocity carries over a frame, little damping
+    # The hand's effect dt/l (0.057 for l = 0.29): positive and of that size.
+    assert 0.5 * FRAME_DT / ROBOT_LENGTH < accel < 1.5 * FRAME_DT / ROBOT_LENGTH
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "code bug: fit_balance's Eq. 3 theta coefficient is biased low (0.33 for seed 0 against "
+    "dt*g/l = 0.56): the regressor is the instantaneous hand acceleration at the frame start, "
+    "push impulses are in the data, and 0.01 rad angle noise attenuates it (see report)"))
+def test_fitted_eq3_theta_coefficient_is_physically_sensible(fitted):
+    # dt * g / l = 0.56 for l = 0.29 (the paper's own fit, Eq. 3, is 0.47).
+    assert 0.35 <= fitted.coefficients[0] <= 0.6
+
+
+def test_fitted_balance_gain_stabilises_the_fitted_model(fitted):
+    assert closed_loop_radius(fitted.coefficients, fitted.gain) < 1.0
+    # Same signs as the paper's Eq. 5 gain (u = -K x).
+    np.testing.assert_array_equal(np.sign(fitted.gain), np.sign(PAPER_EQ5_K))
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "code bug: even on noise-free balancing data fit_balance gives theta coefficient 0.45, "
+    "20% below dt*g/l = 0.56 (instantaneous-acceleration regressor and push impulses)"))
+def test_fit_on_noise_free_balancing_recovers_the_pendulum(config, tmp_path, csv_writer):
+    data = _balancing_data(config, tmp_path, csv_writer, noise=False)
+    policy = fit_balance(data, list(config.balance.q), config.balance.r)
+    ideal = FRAME_DT * GRAVITY / config.demo.demonstrator.balance_length_m
+    assert policy.coefficients[0] == pytest.approx(ideal, rel=0.1)

@@ -1,0 +1,69 @@
+"""Configuration: `conf/` composes and validates; impossible values fail naming the field."""
+
+from __future__ import annotations
+
+import pytest
+
+from pipeline.config import Config, compose, validate
+from pipeline.vocabulary import InputError
+
+
+def test_default_config_composes_and_validates():
+    config = compose()
+    assert isinstance(config, Config)
+    # The paper's numbers where conf/ carries them.
+    assert config.balance.q == [1200.0, 25.0, 125.0, 50.0]  # Eq. 4
+    assert config.balance.r == 1.5
+    assert (config.capture.angle_rad, config.capture.velocity_rad_s) == (0.5, 3.0)  # §5
+    assert config.robot.vision.delay_s == pytest.approx(0.12)  # §3
+    assert config.robot.estimator.length_m == pytest.approx(0.29)  # §4
+    assert (config.adjust.initial, config.adjust.step) == (0.5, 0.2)  # §6.3
+    assert config.demo.demonstrator.pumps == 1
+    # Its plain-dict form validates back to the same config.
+    assert validate(config.as_dict()).digest() == config.digest()
+
+
+def test_overrides_reach_the_config():
+    config = compose(["seed=3", "trials.max=2", "adjust=none"])
+    assert (config.seed, config.trials.max, config.adjust.strategy) == (3, 2, "none")
+    assert config.digest() != compose().digest()
+
+
+def _message(overrides: list[str]) -> str:
+    with pytest.raises(InputError) as caught:
+        compose(overrides)
+    message = str(caught.value)
+    assert "\n" not in message
+    return message
+
+
+@pytest.mark.parametrize(("override", "field"), [
+    ("trials.max=0", "trials.max"),
+    ("robot.pendulum.rod_length_m=-1", "robot.pendulum.rod_length_m"),
+    ("robot.physics_hz=0", "robot.physics_hz"),
+    ("robot.physics_hz=100", "robot.physics_hz"),
+    ("balance.smoothing=0", "balance.smoothing"),
+    ("trials.max=abc", "trials.max"),
+    ("+foo=1", "foo"),
+])
+def test_impossible_value_names_the_field(override, field):
+    assert field in _message([override])
+
+
+def test_unknown_option_of_a_config_group_names_the_group():
+    message = _message(["model=nosuch"])
+    assert "model" in message and "nosuch" in message
+
+
+@pytest.mark.parametrize("where", [(), ("robot",), ("robot", "vision")])
+def test_unknown_key_names_the_key(where):
+    raw = compose().as_dict()
+    node = raw
+    for key in where:
+        node = node[key]
+    node["nosuch"] = 1
+    with pytest.raises(InputError) as caught:
+        validate(raw)
+    message = str(caught.value)
+    assert ".".join([*where, "nosuch"]) in message
+    assert "\n" not in message

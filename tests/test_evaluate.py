@@ -1,0 +1,136 @@
+"""Stage `evaluate` (§6.2, §6.3): the Δθ binary search of direct task-level learning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pipeline.vocabulary import Evaluation, LearnerState, TaskModel, TrialRecord
+from stages.evaluate import AdjustSettings, balanced_seconds, next_learner_state
+
+CAPTURE_ANGLE = 0.5
+DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
+                             min_parameter_change=0.01)
+NONE = AdjustSettings("none", initial=0.0, step=0.0, min_height_gain=0.02,
+                      min_parameter_change=0.01)
+# The paper's Table 1 (two-pump demonstration, parametric model).
+TABLE_1 = {2: (0.0063, 0.5546), 3: (0.0082, 0.5631), 4: (0.0085, 0.5651), 5: (0.0083, 0.5680),
+           6: (0.0084, 0.5690), 7: (0.0084, 0.5700)}
+
+
+def record(peak_theta: float, n: int = 40) -> TrialRecord:
+    """A trial whose pendulum rises from hanging (-pi) to `peak_theta` and falls back."""
+    t = np.arange(n + 1) / 60.0
+    theta = -np.pi + (peak_theta + np.pi) * np.sin(np.pi * np.arange(n + 1) / n)
+    states = np.column_stack([theta, np.gradient(theta, t), np.zeros(n + 1), np.zeros(n + 1)])
+    return TrialRecord(
+        t=t, true_states=states, measured_t=t - 0.12, measured=states[:, [0, 2]],
+        estimated=states.copy(), commanded=np.zeros(n), hand_accel=np.zeros(n),
+        mode=np.zeros(n, dtype=np.int8), at_limit=np.zeros(n + 1, dtype=bool),
+        switch_frame=-1, open_loop_frames=n,
+    )
+
+
+def evaluation(outcome: str, max_height: float) -> Evaluation:
+    return Evaluation(success=outcome == "success", outcome=outcome, max_height=max_height,
+                      cost=1.0, transition_deviation=0.3,
+                      balanced_s=5.0 if outcome == "success" else 0.0)
+
+
+UNDERSHOOT = record(-1.2)  # the pendulum got to about 70% of the height
+OVERSHOOT = record(1.0)  # past upright by more than the capture angle
+
+
+def step(state: LearnerState, trial: int, outcome: str, height: float,
+         adjust: AdjustSettings = DELTA_THETA, trace: TrialRecord | None = None):
+    """Evaluate planned trial `trial` with the given outcome; return the next learner state."""
+    a1, a2 = TABLE_1[trial]
+    model = TaskModel(kind="parametric", alpha1=a1, alpha2=a2, n_frames=50 * trial)
+    trace = trace or (OVERSHOOT if outcome == "overshoot" else UNDERSHOOT)
+    return next_learner_state(state, trial, "planned", model, trace,
+                              evaluation(outcome, height), adjust, CAPTURE_ANGLE)
+
+
+def after_imitation() -> LearnerState:
+    """The learner after trial 1 (imitation: never adjusts)."""
+    model = TaskModel(kind="parametric", alpha1=None, alpha2=None, n_frames=0)
+    state = next_learner_state(LearnerState(), 1, "imitation", model, UNDERSHOOT,
+                               evaluation("undershoot", 0.3), DELTA_THETA, CAPTURE_ANGLE)
+    assert state.delta_theta == 0.0 and not state.adjusting
+    return state
+
+
+def test_table_1_binary_search_from_an_undershoot_stall():
+    state = step(after_imitation(), 2, "undershoot", 0.80)
+    assert state.delta_theta == 0.0 and not state.adjusting  # one planned trial: no stall yet
+    state = step(state, 3, "undershoot", 0.81)  # the height stopped rising: stalled
+    assert state.adjusting and state.history[-1]["stalled"] is True
+    assert state.delta_theta == pytest.approx(0.5)  # Table 1, trial 4
+    state = step(state, 4, "undershoot", 0.82)
+    assert state.delta_theta == pytest.approx(0.7)  # Table 1, trial 5: +0.2
+    state = step(state, 5, "overshoot", 0.95)
+    assert state.delta_theta == pytest.approx(0.6)  # bisect between 0.5 and 0.7
+    assert (state.low, state.high) == (pytest.approx(0.5), pytest.approx(0.7))
+    state = step(state, 6, "undershoot", 0.9)
+    assert state.delta_theta == pytest.approx(0.65)
+    # The history says which Δθ each trial ran with.
+    assert [h["delta_theta"] for h in state.history] == pytest.approx([0, 0, 0, 0.5, 0.7, 0.6])
+    assert [h["trial"] for h in state.history] == [1, 2, 3, 4, 5, 6]
+    assert not state.succeeded
+
+
+def test_overshoot_stall_goes_to_minus_initial():
+    state = step(after_imitation(), 2, "overshoot", 0.95)
+    state = step(state, 3, "overshoot", 0.95)
+    assert state.adjusting
+    assert state.delta_theta == pytest.approx(-0.5)
+    state = step(state, 4, "overshoot", 0.95)
+    assert state.delta_theta == pytest.approx(-0.7)
+    state = step(state, 5, "undershoot", 0.8)
+    assert state.delta_theta == pytest.approx(-0.6)
+
+
+def test_going_over_the_top_counts_as_overshoot_whatever_the_outcome():
+    state = step(after_imitation(), 2, "caught_then_lost", 0.99, trace=OVERSHOOT)
+    state = step(state, 3, "caught_then_lost", 0.99, trace=OVERSHOOT)
+    assert state.delta_theta == pytest.approx(-0.5)
+
+
+def test_frozen_model_parameters_are_a_stall_even_if_the_height_rises():
+    state = step(after_imitation(), 6, "undershoot", 0.6)
+    state = step(state, 7, "undershoot", 0.8)  # alpha1 unchanged, alpha2 +0.2%
+    assert state.adjusting and state.delta_theta == pytest.approx(0.5)
+
+
+def test_progress_is_no_stall():
+    state = step(after_imitation(), 2, "undershoot", 0.6)
+    state = step(state, 3, "undershoot", 0.8)  # higher, and alpha1 changed by 30%
+    assert not state.adjusting and state.delta_theta == 0.0
+
+
+def test_strategy_none_never_adjusts():
+    state = after_imitation()
+    for trial in (2, 3, 4, 5):
+        state = step(state, trial, "undershoot", 0.8, adjust=NONE)
+        assert state.delta_theta == 0.0 and state.c == 0.0 and not state.adjusting
+    assert len(state.history) == 5
+
+
+def test_success_is_remembered_and_stops_adjusting():
+    state = step(after_imitation(), 2, "undershoot", 0.80)
+    state = step(state, 3, "undershoot", 0.81)
+    state = step(state, 4, "success", 1.0)
+    assert state.succeeded
+    assert state.delta_theta == pytest.approx(0.5)  # the value that worked is kept
+    assert state.history[-1]["success"] is True
+
+
+def test_balanced_seconds_counts_the_hold_after_the_switch():
+    n = 120
+    trace = record(-1.0, n)
+    trace.true_states[:, 0] = 0.0
+    trace.true_states[90:, 0] = 1.0  # falls after 1 s of the 1.5 s after the switch
+    trace.switch_frame = 30
+    assert balanced_seconds(trace, 0.35) == pytest.approx(60 / 60.0)
+    trace.switch_frame = -1
+    assert balanced_seconds(trace, 0.35) == 0.0

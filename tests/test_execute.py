@@ -1,0 +1,128 @@
+"""Stage `execute` (§3, §5): the MuJoCo robot, its servo, its workspace, delayed vision."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pipeline import io
+from pipeline.steps import TRIAL_SEED, rng_for, trial_dir
+from pipeline.vocabulary import FRAME_DT
+from stages.evaluate import balanced_seconds
+from stages.execute import ExecutionSettings, execute
+from stages.execute.world import build_world
+
+
+def reference_position(commanded: np.ndarray) -> np.ndarray:
+    """Hand position the commands ask for: constant acceleration over each frame, from rest."""
+    x = np.zeros(commanded.size + 1)
+    velocity = 0.0
+    for k, u in enumerate(commanded):
+        x[k + 1] = x[k] + FRAME_DT * velocity + 0.5 * FRAME_DT**2 * u
+        velocity += FRAME_DT * u
+    return x
+
+
+def settings_for(config) -> ExecutionSettings:
+    """The settings `pipeline.steps.execute` uses."""
+    return ExecutionSettings(capture_angle=config.capture.angle_rad,
+                             capture_velocity=config.capture.velocity_rad_s,
+                             balance_s=config.success.hold_s + 1.5)
+
+
+def with_prediction(robot, on: bool):
+    """The robot config with Kalman forward prediction over the vision delay on or off."""
+    return dataclasses.replace(robot, vision=dataclasses.replace(robot.vision,
+                                                                 predict_forward=on))
+
+
+def test_pendulum_effective_length_is_the_papers(config):
+    world = build_world(config.robot)
+    assert world.pendulum_effective_length() == pytest.approx(0.29, rel=0.01)
+    assert world.substeps == config.robot.physics_hz // 60
+
+
+@pytest.fixture(scope="module")
+def imitation_record(config, demo):
+    """The demonstrated hand motion executed open loop, no balance controller."""
+    return execute(config.robot, demo.swing_accel, None, settings_for(config),
+                   np.random.default_rng(0))
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "code bug: the servo tracks far better than conf/robot/default.yaml documents "
+    "(about 2 cm): 0.16 cm rms on the demonstrated hand motion"))
+def test_servo_tracks_a_smooth_hand_motion_imperfectly(imitation_record):
+    record = imitation_record
+    n = record.open_loop_frames
+    error = record.true_states[: n + 1, 2] - reference_position(record.commanded)[: n + 1]
+    rms = float(np.sqrt(np.mean(error**2)))
+    assert 0.005 <= rms <= 0.05
+
+
+def test_open_loop_trial_records_the_commands(config, demo, imitation_record):
+    record = imitation_record
+    n = demo.transition
+    assert record.open_loop_frames == n and record.switch_frame == -1
+    np.testing.assert_array_equal(record.commanded[:n], demo.swing_accel)
+    assert not record.mode.any()
+    # The hand does move as asked, to within a few centimetres.
+    error = record.true_states[:, 2] - reference_position(record.commanded)
+    assert np.abs(error).max() < 0.05
+    assert np.abs(record.true_states[:, 2]).max() > 0.2
+
+
+def test_hand_stays_in_the_workspace_in_the_trials(config, job):
+    folder, summary = job
+    for entry in summary["trials"]:
+        record = io.load_record(trial_dir(folder, entry["trial"]) / "record.npz")
+        assert np.abs(record.true_states[:, 2]).max() <= config.robot.hand.workspace_m
+        assert not record.at_limit.any()
+
+
+@pytest.fixture(scope="module")
+def trial_2(config, job):
+    """Trial 2 of the seed-0 job (the planned trial) and its balance policy."""
+    folder, summary = job
+    assert summary["trials"][1]["kind"] == "planned"
+    assert summary["trials"][1]["success"] is True, summary["trials"]
+    assert summary["trials_to_success"] == 2
+    plan = io.load_plan(trial_dir(folder, 2) / "plan.npz")
+    balance = io.load_balance(trial_dir(folder, 2) / "model.json")
+    return plan, balance
+
+
+@pytest.fixture(scope="module")
+def without_prediction(config, trial_2):
+    plan, balance = trial_2
+    return execute(with_prediction(config.robot, False), plan.accel, balance,
+                   settings_for(config), rng_for(config, TRIAL_SEED, 2))
+
+
+def test_lqr_balances_with_forward_prediction(config, trial_2):
+    plan, balance = trial_2
+    record = execute(with_prediction(config.robot, True), plan.accel, balance,
+                     settings_for(config), rng_for(config, TRIAL_SEED, 2))
+    assert record.switch_frame >= 0
+    assert balanced_seconds(record, config.success.angle_rad) >= config.success.hold_s
+    assert not record.at_limit.any()
+
+
+def test_lqr_fails_without_forward_prediction(config, without_prediction):
+    # §3: the 0.12 s vision delay must be predicted over; the same plan and noise, caught by
+    # the balance controller but acting on the delayed estimate, is not balanced.
+    record = without_prediction
+    assert record.switch_frame >= 0
+    assert balanced_seconds(record, config.success.angle_rad) < config.success.hold_s
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "code bug: the hand is driven through the soft MuJoCo slider limit when the controller "
+    "pushes against it (servo reference winds up unbounded); it ends metres outside"))
+def test_hand_stays_in_the_workspace_when_the_controller_pushes_out(config,
+                                                                    without_prediction):
+    record = without_prediction
+    assert record.at_limit.any()  # the lost pendulum makes LQR run the hand to a limit
+    assert np.abs(record.true_states[:, 2]).max() <= config.robot.hand.workspace_m + 0.01

@@ -1,0 +1,116 @@
+"""Stage `ingest`: the documented CSV format, the synthetic demonstration, malformed files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pipeline.task import in_capture_region
+from pipeline.vocabulary import FRAME_DT, InputError
+from stages.ingest import ingest_demonstration
+
+CAPTURE_ANGLE, CAPTURE_VELOCITY = 0.5, 3.0
+
+
+def test_documented_csv_round_trips(tmp_path, clean_recording, csv_writer):
+    rec = clean_recording
+    # Columns in any order, a clock that does not start at 0, a hand not starting at 0.
+    path = csv_writer(tmp_path / "demo.csv", rec.t + 12.5, rec.theta, rec.x + 0.1,
+                      header="x,t,theta")
+    demo = ingest_demonstration(path, CAPTURE_ANGLE, CAPTURE_VELOCITY)
+    assert demo.source == str(path)
+    np.testing.assert_allclose(demo.t, rec.t, atol=1e-8)
+    assert demo.states.shape == (rec.t.size, 4) and demo.accel.shape == (rec.t.size,)
+    np.testing.assert_allclose(demo.states[:, 0], rec.theta, atol=0.01)
+    np.testing.assert_allclose(demo.states[:, 2], rec.x - rec.x[0], atol=0.01)
+    assert demo.states[0, 2] == 0.0  # positions relative to the start of the hand
+    # The swing-up segment ends at the first frame in the capture region.
+    assert in_capture_region(demo.states[demo.transition], CAPTURE_ANGLE, CAPTURE_VELOCITY)
+    assert not np.any(in_capture_region(demo.swing_states[:-1], CAPTURE_ANGLE,
+                                         CAPTURE_VELOCITY))
+    assert demo.swing_accel.shape == (demo.transition,)
+
+
+def test_synthetic_demo_transition_is_in_the_capture_region(demo, one_pump_solution):
+    assert in_capture_region(demo.states[demo.transition], CAPTURE_ANGLE, CAPTURE_VELOCITY)
+    # ... and it is where the human's pendulum really entered it (within two frames).
+    assert demo.t[demo.transition] == pytest.approx(one_pump_solution.t[-1], abs=2 * FRAME_DT)
+    np.testing.assert_allclose(np.diff(demo.t), FRAME_DT, rtol=1e-6)
+
+
+def test_synthetic_demo_velocities_are_close_to_the_truth(demo, one_pump_solution):
+    n = demo.transition
+    truth = one_pump_solution.sol(np.minimum(demo.t[: n + 1], one_pump_solution.t[-1])).T
+    error = demo.states[: n + 1] - truth
+    rms = np.sqrt(np.mean(error**2, axis=0))
+    peak = np.max(np.abs(truth), axis=0)
+    assert rms[0] < 0.02  # rad; the vision noise is 0.01 rad
+    assert rms[2] < 0.01  # m
+    assert rms[1] < 0.05 * peak[1]  # theta_dot, peak about 10 rad/s
+    assert rms[3] < 0.05 * peak[3]  # x_dot, peak about 1.5 m/s
+
+
+# --- malformed files: each an InputError naming the file, on one line ---------------------
+
+
+def _rows(t, theta, x):
+    return ["t,theta,x"] + [f"{a:.6f},{b:.6f},{c:.6f}" for a, b, c in zip(t, theta, x,
+                                                                        strict=True)]
+
+
+def _text(lines) -> bytes:
+    return ("\n".join(lines) + "\n").encode()
+
+
+def _malformed(rec) -> dict[str, bytes]:
+    t, theta, x = rec.t, rec.theta, rec.x
+    good = _rows(t, theta, x)
+    nan = list(good)
+    nan[40] = f"{t[39]:.6f},nan,{x[39]:.6f}"
+    back = t.copy()
+    back[50], back[51] = back[51], back[50]
+    jitter = t.copy()
+    jitter[60:] += 0.3 * FRAME_DT
+    hanging_t = np.arange(180) * FRAME_DT
+    return {
+        "empty": b"",
+        "binary": b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe\x00\x01",
+        "missing_column": _text(["t,theta"] + [f"{a:.6f},{b:.6f}" for a, b in zip(t, theta,
+                                                                                 strict=True)]),
+        "nan": _text(nan),
+        "non_increasing_time": _text(_rows(back, theta, x)),
+        "irregular_time": _text(_rows(jitter, theta, x)),
+        "100_hz": _text(_rows(np.arange(t.size) * 0.01, theta, x)),
+        "degrees": _text(_rows(t, np.degrees(theta), x)),
+        "too_short": _text(good[:21]),
+        "never_upright": _text(_rows(hanging_t, -np.pi + 0.3 * np.sin(4.0 * hanging_t),
+                                     0.05 * np.sin(4.0 * hanging_t))),
+    }
+
+
+MALFORMED = ["empty", "binary", "missing_column", "nan", "non_increasing_time",
+             "irregular_time", "100_hz", "degrees", "too_short", "never_upright"]
+# A word of the problem each message must mention (case-insensitive).
+MENTIONS = {
+    "empty": "empty", "binary": "binary", "missing_column": "missing column x", "nan": "nan",
+    "non_increasing_time": "increasing", "irregular_time": "irregular", "100_hz": "60 hz",
+    "degrees": "degrees", "too_short": "samples", "never_upright": "capture region",
+}
+
+
+@pytest.mark.parametrize("case", MALFORMED)
+def test_malformed_file_raises_one_line_input_error(case, tmp_path, clean_recording):
+    path = tmp_path / f"{case}.csv"
+    path.write_bytes(_malformed(clean_recording)[case])
+    with pytest.raises(InputError) as caught:
+        ingest_demonstration(path, CAPTURE_ANGLE, CAPTURE_VELOCITY)
+    message = str(caught.value)
+    assert str(path) in message
+    assert "\n" not in message and "\r" not in message
+    assert MENTIONS[case] in message.lower()
+
+
+def test_missing_file_raises_input_error(tmp_path):
+    path = tmp_path / "nosuch.csv"
+    with pytest.raises(InputError, match="nosuch.csv"):
+        ingest_demonstration(path, CAPTURE_ANGLE, CAPTURE_VELOCITY)

@@ -1,0 +1,119 @@
+"""Stage `plan` (§6.1, §6.3): the swing-up on a parametric model, its Jacobian, the targets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pipeline.steps import planner_settings
+from pipeline.task import in_capture_region
+from pipeline.vocabulary import FRAME_DT, TaskModel
+from stages.plan import (
+    adjusted_target,
+    final_swing_start,
+    knot_basis,
+    plan_swing_up,
+    rollout,
+    theta_dot_model,
+)
+
+START = np.array([-np.pi, 0.0, 0.0, 0.0])
+# Close to the paper's trial-2 fit (alpha1 = 0.0056, alpha2 = 0.5506).
+MODEL = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57)
+
+
+@pytest.fixture(scope="module")
+def plan(config, demo):
+    return plan_swing_up(MODEL, adjusted_target(demo, 0.0, 0.0), demo, START,
+                         planner_settings(config))
+
+
+def test_plan_ends_in_the_capture_region_on_its_model(config, demo, plan):
+    assert plan.kind == "planned"
+    assert plan.reaches_capture is True
+    assert in_capture_region(plan.states[-1], config.capture.angle_rad,
+                             config.capture.velocity_rad_s)
+    assert plan.accel.shape == (demo.transition,)
+    assert plan.states.shape == (demo.transition + 1, 4)
+    np.testing.assert_array_equal(plan.states[0], START)
+    # The states are the model's own rollout of the planned accelerations.
+    states, _ = rollout(theta_dot_model(MODEL), START, plan.accel)
+    np.testing.assert_allclose(plan.states, states, atol=1e-12)
+    assert np.all(np.abs(plan.accel) <= config.robot.hand.accel_limit_m_s2 + 1e-9)
+
+
+def test_planned_hand_stays_inside_workspace_minus_margin(config, plan):
+    limit = config.robot.hand.workspace_m - config.planner.workspace_margin_m
+    assert np.abs(plan.states[:, 2]).max() <= limit
+
+
+@pytest.mark.parametrize("angle_at", ["mid_frame", "frame_start"])
+def test_rollout_sensitivities_match_central_differences(demo, angle_at):
+    model = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57,
+                      angle_at=angle_at)
+    predict = theta_dot_model(model)
+    _, basis = knot_basis(demo.transition, 6)
+    knots = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
+    _, sens = rollout(predict, START, basis @ knots, basis)
+    assert sens.shape == (demo.transition + 1, 4, knots.size)
+    step = 1e-4
+    numeric = np.empty_like(sens)
+    for j in range(knots.size):
+        dq = np.zeros_like(knots)
+        dq[j] = step
+        plus, _ = rollout(predict, START, basis @ (knots + dq))
+        minus, _ = rollout(predict, START, basis @ (knots - dq))
+        numeric[:, :, j] = (plus - minus) / (2 * step)
+    # Per state variable and knot, relative to that sensitivity's largest value.
+    scale = np.max(np.abs(numeric), axis=0, keepdims=True)
+    assert np.all(scale > 0)
+    relative = np.max(np.abs(sens - numeric) / scale)
+    assert relative < 1e-5
+
+
+def _final_swing_start(theta: np.ndarray) -> int:
+    """For one pump: the final swing starts at the back-swing's lowest angle (below -pi)."""
+    return int(np.argmin(theta))
+
+
+@pytest.mark.parametrize("delta_theta", [0.5, 0.7, -0.5])
+def test_delta_theta_shifts_the_transition_angle_only_over_the_final_swing(demo, delta_theta):
+    base = demo.swing_states
+    target = adjusted_target(demo, delta_theta, 0.0)
+    assert target.delta_theta == delta_theta and target.c == 0.0
+    direction = np.sign(base[-1, 1])
+    assert direction > 0  # the one-pump final swing rises from -pi towards 0
+    assert target.states[-1, 0] - base[-1, 0] == pytest.approx(direction * delta_theta,
+                                                               abs=1e-12)
+    start = _final_swing_start(base[:, 0])
+    assert abs(final_swing_start(base[:, 0]) - start) <= 1
+    assert base[start, 0] < -np.pi
+    np.testing.assert_array_equal(target.states[:start], base[:start])
+    # Only the angle changes, and monotonically from 0 to delta_theta over the final swing.
+    np.testing.assert_array_equal(target.states[:, 1:], base[:, 1:])
+    shift = (target.states[:, 0] - base[:, 0]) * direction / delta_theta
+    assert np.all(np.diff(shift) >= -1e-12) and shift.min() >= -1e-12
+
+
+def test_zero_adjustment_is_the_demonstration(demo):
+    target = adjusted_target(demo, 0.0, 0.0)
+    np.testing.assert_array_equal(target.states, demo.swing_states)
+
+
+@pytest.mark.parametrize("c", [0.3, -0.2])
+def test_c_scales_the_demonstrated_velocity_by_1_plus_c_t_over_t(demo, c):
+    base = demo.swing_states
+    target = adjusted_target(demo, 0.0, c)
+    assert target.c == c
+    k = np.arange(base.shape[0])
+    t = k * FRAME_DT
+    big_t = demo.transition * FRAME_DT
+    np.testing.assert_allclose(target.states[:, 1], base[:, 1] * (1.0 + c * t / big_t),
+                               rtol=1e-12, atol=1e-12)
+    assert target.states[-1, 1] == pytest.approx(base[-1, 1] * (1 + c), rel=1e-12)
+    # The angle is re-derived from the scaled velocity; the hand is left alone.
+    assert target.states[0, 0] == base[0, 0]
+    np.testing.assert_allclose(np.diff(target.states[:, 0]),
+                               0.5 * FRAME_DT * (target.states[1:, 1] + target.states[:-1, 1]),
+                               atol=1e-12)
+    np.testing.assert_array_equal(target.states[:, 2:], base[:, 2:])

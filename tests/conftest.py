@@ -17,12 +17,10 @@ from pipeline.config import Config, compose
 CAPTURE = (0.5, 3.0)  # the paper's capture region (§5): 0.5 rad, 3 rad/s
 
 
-def write_csv(path: Path, t, theta, x, header: str = "t,theta,x") -> Path:
+def write_csv(path: Path, t, theta, x) -> Path:
     """A recording in the documented format: header t,theta,x; s, rad, m."""
-    columns = {"t": t, "theta": theta, "x": x}
-    names = header.split(",")
-    rows = np.column_stack([np.asarray(columns[name], dtype=float) for name in names])
-    lines = [header] + [",".join(f"{v:.9f}" for v in row) for row in rows]
+    rows = np.column_stack([np.asarray(v, dtype=float) for v in (t, theta, x)])
+    lines = ["t,theta,x"] + [",".join(f"{v:.9f}" for v in row) for row in rows]
     path = Path(path)
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -49,12 +47,14 @@ def demo_files(config, tmp_path_factory) -> tuple[Path, Path]:
 
 
 @pytest.fixture(scope="session")
-def demo(config, demo_files):
-    """The ingested synthetic one-pump demonstration."""
-    from stages.ingest import ingest_demonstration
+def demo(config, demo_files, tmp_path_factory):
+    """The synthetic one-pump demonstration ingested as the pipeline ingests it."""
+    from pipeline import io
+    from pipeline.steps import ingest
 
-    return ingest_demonstration(demo_files[0], config.capture.angle_rad,
-                                config.capture.velocity_rad_s)
+    folder = tmp_path_factory.mktemp("ingest")
+    ingest(config, folder, *demo_files)
+    return io.load_demonstration(folder / "ingest" / "demonstration.npz")
 
 
 @pytest.fixture(scope="session")

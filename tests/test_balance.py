@@ -77,10 +77,6 @@ def test_fitted_eq3_has_the_physical_signs(fitted):
     assert 0.5 * FRAME_DT / ROBOT_LENGTH < accel < 1.5 * FRAME_DT / ROBOT_LENGTH
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "code bug: fit_balance's Eq. 3 theta coefficient is biased low (0.33 for seed 0 against "
-    "dt*g/l = 0.56): the regressor is the instantaneous hand acceleration at the frame start, "
-    "push impulses are in the data, and 0.01 rad angle noise attenuates it (see report)"))
 def test_fitted_eq3_theta_coefficient_is_physically_sensible(fitted):
     # dt * g / l = 0.56 for l = 0.29 (the paper's own fit, Eq. 3, is 0.47).
     assert 0.35 <= fitted.coefficients[0] <= 0.6
@@ -92,9 +88,6 @@ def test_fitted_balance_gain_stabilises_the_fitted_model(fitted):
     np.testing.assert_array_equal(np.sign(fitted.gain), np.sign(PAPER_EQ5_K))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "code bug: even on noise-free balancing data fit_balance gives theta coefficient 0.45, "
-    "20% below dt*g/l = 0.56 (instantaneous-acceleration regressor and push impulses)"))
 def test_fit_on_noise_free_balancing_recovers_the_pendulum(config, tmp_path, csv_writer):
     data = _balancing_data(config, tmp_path, csv_writer, noise=False)
     policy = fit_balance(data, list(config.balance.q), config.balance.r)

@@ -42,7 +42,9 @@ def _message(overrides: list[str]) -> str:
     ("robot.pendulum.rod_length_m=-1", "robot.pendulum.rod_length_m"),
     ("robot.physics_hz=0", "robot.physics_hz"),
     ("robot.physics_hz=100", "robot.physics_hz"),
-    ("balance.smoothing=0", "balance.smoothing"),
+    ("smoothing.balance=0", "smoothing.balance"),
+    ("smoothing.swing=0", "smoothing.swing"),
+    ("balance.smoothing=0", "balance.smoothing"),  # moved to smoothing.balance: unknown now
     ("trials.max=abc", "trials.max"),
     ("+foo=1", "foo"),
 ])

@@ -45,12 +45,7 @@ def test_swing_up_keeps_the_hand_within_hand_range(config, designs, pumps):
     assert hand.max() > 0.5 * config.demo.demonstrator.hand_range_m  # it does use the range
 
 
-@pytest.mark.parametrize("pumps", [
-    pytest.param(1, marks=pytest.mark.xfail(strict=True, reason=(
-        "code bug: after a one-pump swing-up the human's balancing (demonstrate_swing_up) "
-        "moves the hand to 0.48 m, beyond hand_range_m = 0.35"))),
-    2,
-])
+@pytest.mark.parametrize("pumps", [1, 2])
 def test_recorded_demonstration_keeps_the_hand_within_hand_range(config, pumps,
                                                                  clean_recording):
     human = config.demo.demonstrator

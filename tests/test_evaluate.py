@@ -13,9 +13,8 @@ DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_ga
                              min_parameter_change=0.01)
 NONE = AdjustSettings("none", initial=0.0, step=0.0, min_height_gain=0.02,
                       min_parameter_change=0.01)
-# The paper's Table 1 (two-pump demonstration, parametric model).
-TABLE_1 = {2: (0.0063, 0.5546), 3: (0.0082, 0.5631), 4: (0.0085, 0.5651), 5: (0.0083, 0.5680),
-           6: (0.0084, 0.5690), 7: (0.0084, 0.5700)}
+# The paper's Table 1 (two-pump demonstration, parametric model): trial -> (alpha1, alpha2).
+TABLE_1 = {2: (0.0063, 0.5546), 3: (0.0082, 0.5631), 4: (0.0085, 0.5651), 5: (0.0083, 0.5680)}
 
 
 def record(peak_theta: float, n: int = 40) -> TrialRecord:
@@ -42,9 +41,13 @@ OVERSHOOT = record(1.0)  # past upright by more than the capture angle
 
 
 def step(state: LearnerState, trial: int, outcome: str, height: float,
-         adjust: AdjustSettings = DELTA_THETA, trace: TrialRecord | None = None):
-    """Evaluate planned trial `trial` with the given outcome; return the next learner state."""
-    a1, a2 = TABLE_1[trial]
+         adjust: AdjustSettings = DELTA_THETA, trace: TrialRecord | None = None,
+         alphas: tuple[float, float] | None = None):
+    """Evaluate planned trial `trial` with the given outcome; return the next learner state.
+
+    The model is Table 1's for that trial unless `alphas` is given.
+    """
+    a1, a2 = alphas or TABLE_1.get(trial, TABLE_1[5])
     model = TaskModel(kind="parametric", alpha1=a1, alpha2=a2, n_frames=50 * trial)
     trace = trace or (OVERSHOOT if outcome == "overshoot" else UNDERSHOOT)
     return next_learner_state(state, trial, "planned", model, trace,
@@ -97,8 +100,8 @@ def test_going_over_the_top_counts_as_overshoot_whatever_the_outcome():
 
 
 def test_frozen_model_parameters_are_a_stall_even_if_the_height_rises():
-    state = step(after_imitation(), 6, "undershoot", 0.6)
-    state = step(state, 7, "undershoot", 0.8)  # alpha1 unchanged, alpha2 +0.2%
+    state = step(after_imitation(), 2, "undershoot", 0.6, alphas=(0.0084, 0.5690))
+    state = step(state, 3, "undershoot", 0.8, alphas=(0.0084, 0.5700))  # alpha2 +0.2% only
     assert state.adjusting and state.delta_theta == pytest.approx(0.5)
 
 

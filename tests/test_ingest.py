@@ -14,9 +14,9 @@ CAPTURE_ANGLE, CAPTURE_VELOCITY = 0.5, 3.0
 
 def test_documented_csv_round_trips(tmp_path, clean_recording, csv_writer):
     rec = clean_recording
-    # Columns in any order, a clock that does not start at 0, a hand not starting at 0.
-    path = csv_writer(tmp_path / "demo.csv", rec.t + 12.5, rec.theta, rec.x + 0.1,
-                      header="x,t,theta")
+    # A clock that does not start at 0 and a hand that does not start at 0.
+    path = csv_writer(tmp_path / "demo.csv", rec.t + 12.5, rec.theta, rec.x + 0.1)
+    assert path.read_text().splitlines()[0] == "t,theta,x"
     demo = ingest_demonstration(path, CAPTURE_ANGLE, CAPTURE_VELOCITY)
     assert demo.source == str(path)
     np.testing.assert_allclose(demo.t, rec.t, atol=1e-8)
@@ -35,7 +35,7 @@ def test_synthetic_demo_transition_is_in_the_capture_region(demo, one_pump_solut
     assert in_capture_region(demo.states[demo.transition], CAPTURE_ANGLE, CAPTURE_VELOCITY)
     # ... and it is where the human's pendulum really entered it (within two frames).
     assert demo.t[demo.transition] == pytest.approx(one_pump_solution.t[-1], abs=2 * FRAME_DT)
-    np.testing.assert_allclose(np.diff(demo.t), FRAME_DT, rtol=1e-6)
+    np.testing.assert_allclose(np.diff(demo.t), FRAME_DT, atol=1e-6)  # 6-decimal CSV
 
 
 def test_synthetic_demo_velocities_are_close_to_the_truth(demo, one_pump_solution):

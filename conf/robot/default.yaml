@@ -9,7 +9,8 @@ hand:
   accel_limit_m_s2: 30.0  # the planner and the balance controller never command more
 servo:
   # PD plus feed-forward of the hand's own mass only (it ignores the pendulum's load), driving
-  # a force actuator with a first-order lag: about 2 cm of tracking error, like a real arm.
+  # a force actuator with a first-order lag: the hand lags its commands (measured: about 2 mm rms
+  # on the demonstrated motion, 12% rms acceleration error on a planned swing-up).
   kp: 1500.0
   kv: 70.0
   lag_s: 0.015

@@ -45,6 +45,7 @@ demo:
 model:
   kind: parametric
   angle_at: mid_frame
+  window_frames: 6
 planner:
   knot_spacing_frames: 6
   weights:
@@ -59,7 +60,7 @@ planner:
     x: 20.0
     x_dot: 2.0
   workspace_margin_m: 0.05
-  workspace_weight: 10000.0
+  workspace_weight: 1000000.0
   max_iterations: 200
 adjust:
   strategy: delta_theta
@@ -87,6 +88,7 @@ balance:
   r: 1.5
 smoothing:
   swing: 1.0e-05
+  trials: 1.0e-06
   balance: 0.001
 success:
   hold_s: 5.0

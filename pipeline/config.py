@@ -147,8 +147,13 @@ class DemoConfig:
 class ModelConfig:
     kind: str = "parametric"
     angle_at: str = "mid_frame"
+    window_frames: int = 6
 
     def __post_init__(self) -> None:
+        if self.window_frames < 1:
+            raise InputError(
+                f"config model.window_frames = {self.window_frames!r}: expected an integer >= 1"
+            )
         _one_of("model.kind", self.kind, ("parametric",))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
 
@@ -255,10 +260,12 @@ class BalanceConfig:
 @dataclass
 class SmoothingConfig:
     swing: float = 1.0e-5
+    trials: float = 1.0e-6
     balance: float = 1.0e-3
 
     def __post_init__(self) -> None:
         _positive("smoothing.swing", self.swing)
+        _positive("smoothing.trials", self.trials)
         _positive("smoothing.balance", self.balance)
 
 

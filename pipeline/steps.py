@@ -81,6 +81,7 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
 
 def ingest(config: Config, job: Path, swing_path: Path, balance_path: Path) -> None:
     """Stage `ingest` on files: the demonstration, the balancing data, the initial state."""
+    from stages.fit import ROW_COLUMNS
     from stages.ingest import ingest_balancing, ingest_demonstration
 
     demo = ingest_demonstration(swing_path, config.capture.angle_rad,
@@ -91,7 +92,7 @@ def ingest(config: Config, job: Path, swing_path: Path, balance_path: Path) -> N
     io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
                  states=balancing.states, accel=balancing.accel)
     start = trial_dir(job, 0)
-    io.write_npz(start / "database.npz", rows=np.empty((0, 6)))
+    io.write_npz(start / "database.npz", rows=np.empty((0, len(ROW_COLUMNS))))
     io.write_json(start / "learner.json", LearnerState())
 
 
@@ -122,7 +123,8 @@ def fit(config: Config, job: Path, k: int) -> None:
     if not trial_needed(config, job, k):
         return _skip(out)
     rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
-    model = fit_task_model(config.model.kind, rows, config.model.angle_at)
+    model = fit_task_model(config.model.kind, rows, config.model.angle_at,
+                           config.model.window_frames)
     b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
     balance = fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
                           list(config.balance.q), config.balance.r)
@@ -219,7 +221,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     )
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
-    rows = training_rows(record, config.smoothing.swing)
+    rows = training_rows(record, k, config.smoothing.trials)
     io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
 
 

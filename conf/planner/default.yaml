@@ -18,6 +18,6 @@ transition_weights:
   theta_dot: 50.0
   x: 20.0
   x_dot: 2.0
-workspace_margin_m: 0.05  # plans keep this far inside the workspace
-workspace_weight: 10000.0
+workspace_margin_m: 0.05  # plans keep this far inside the workspace (stiff penalty: to 0.1 mm)
+workspace_weight: 1000000.0
 max_iterations: 200

@@ -25,10 +25,14 @@ from pipeline.vocabulary import (
 from stages.ingest import smooth
 
 # Columns of a training row: the state and command at frame k, and theta_dot at frame k+1.
-ROW_COLUMNS = ("theta", "theta_dot", "x", "x_dot", "u", "theta_dot_next")
+# Columns of a training row: the trial and frame k, the state and command at frame k, and
+# theta, theta_dot at frame k+1.
+ROW_COLUMNS = ("trial", "frame", "theta", "theta_dot", "x", "x_dot", "u", "theta_next",
+               "theta_dot_next")
+TRIAL, FRAME, THETA_K, THETA_DOT_K, U_K, THETA_NEXT, THETA_DOT_NEXT = 0, 1, 2, 3, 6, 7, 8
 
 
-def training_rows(record: TrialRecord, lam: float | None = 1e-5) -> np.ndarray:
+def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6) -> np.ndarray:
     """Regression rows from one trial's swing-up segment, as the robot itself observed it.
 
     States come from smoothing the trial's vision measurements offline (stamped at capture
@@ -44,7 +48,10 @@ def training_rows(record: TrialRecord, lam: float | None = 1e-5) -> np.ndarray:
     keep = frames[covered[frames] & ~record.at_limit[frames] & ~record.at_limit[frames + 1]]
     if keep.size == 0:
         return np.empty((0, len(ROW_COLUMNS)))
-    return np.column_stack([states_at[keep], record.commanded[keep], states_at[keep + 1, 1]])
+    return np.column_stack([
+        np.full(keep.size, trial), keep, states_at[keep], record.commanded[keep],
+        states_at[keep + 1, 0], states_at[keep + 1, 1],
+    ])
 
 
 def _smoothed_states(record: TrialRecord, lam: float | None) -> np.ndarray:
@@ -68,23 +75,53 @@ def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.n
     return theta
 
 
-def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame") -> TaskModel:
-    """Eq. 1 by linear regression (no intercept): a1 from theta_dot, a2 from the gravity term."""
-    theta_dot, u, target = rows[:, 1], rows[:, 4], rows[:, 5]
-    theta = model_angle(rows[:, 0], theta_dot, angle_at)
-    features = np.column_stack([-theta_dot, np.sin(theta) + u * np.cos(theta) / GRAVITY])
-    regression = LinearRegression(fit_intercept=False).fit(features, target - theta_dot)
+def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 1 summed over `window` consecutive frames: regressors and targets for (a1, a2).
+
+    Summing theta_dot[m+1] - theta_dot[m] = -a1 theta_dot[m] + a2 f[m] over frames k..k+w-1
+    gives theta_dot[k+w] - theta_dot[k] = -a1 (theta[k+w] - theta[k]) / dt + a2 sum f[m]. The
+    regressors then come from angles and the exact commands, not from estimated velocities,
+    whose noise would bias a one-step regression (errors in variables: measured here, a1 came
+    out 0.034 and a2 2% low; summed over 6 frames a1 = 0.007, a2 within 1% of the true-state
+    fit). Windows never cross a gap (a left-out frame) or a trial boundary.
+    """
+    gravity_term = _gravity_term(rows, angle_at)
+    regressors, targets = [], []
+    for start in range(len(rows) - window + 1):
+        end = start + window - 1
+        block = rows[start : end + 1]
+        if block[-1, TRIAL] != block[0, TRIAL] or block[-1, FRAME] - block[0, FRAME] != end - start:
+            continue
+        targets.append(rows[end, THETA_DOT_NEXT] - rows[start, THETA_DOT_K])
+        regressors.append([-(rows[end, THETA_NEXT] - rows[start, THETA_K]) / FRAME_DT,
+                           gravity_term[start : end + 1].sum()])
+    return np.array(regressors).reshape(-1, 2), np.array(targets)
+
+
+def _gravity_term(rows: np.ndarray, angle_at: str) -> np.ndarray:
+    """sin(theta) + u cos(theta) / g of Eq. 1 for each row."""
+    theta = model_angle(rows[:, THETA_K], rows[:, THETA_DOT_K], angle_at)
+    return np.sin(theta) + rows[:, U_K] * np.cos(theta) / GRAVITY
+
+
+def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> TaskModel:
+    """Eq. 1 by linear regression (no intercept) on `window`-frame sums (see `window_sums`)."""
+    features, targets = window_sums(rows, angle_at, window)
+    if len(targets) < 2:
+        features, targets = window_sums(rows, angle_at, 1)
+    regression = LinearRegression(fit_intercept=False).fit(features, targets)
     alpha1, alpha2 = (float(v) for v in regression.coef_)
     return TaskModel(kind="parametric", alpha1=alpha1, alpha2=alpha2, n_frames=int(len(rows)),
                      angle_at=angle_at)
 
 
-def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame") -> TaskModel:
+def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame",
+                   window: int = 6) -> TaskModel:
     """Stage `fit`: the task model of the configured kind from all training rows so far."""
     if len(rows) == 0:
         return TaskModel(kind=kind, alpha1=None, alpha2=None, n_frames=0, angle_at=angle_at)
     if kind == "parametric":
-        return fit_parametric(rows, angle_at)
+        return fit_parametric(rows, angle_at, window)
     raise ValueError(f"unknown model kind {kind!r}")
 
 

@@ -14,8 +14,6 @@ from pathlib import Path
 from pipeline.config import PROJECT_ROOT, Config
 from pipeline.steps import run_trials
 
-JOB_FILES = ("summary.json", "metrics.json")
-
 
 def tracking_uri(config: Config) -> tuple[str, str | None]:
     """The MLflow tracking URI and artifact root for this config."""
@@ -63,5 +61,3 @@ def run_job(config: Config, job_dir: Path) -> dict:
         shutil.rmtree(staging, ignore_errors=True)
     return summary
 
-
-__all__ = ["PROJECT_ROOT", "run_job"]

@@ -17,7 +17,7 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, Config
-from pipeline.vocabulary import FRAME_DT, InputError, LearnerState
+from pipeline.vocabulary import LearnerState
 
 DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
 
@@ -131,15 +131,22 @@ def fit(config: Config, job: Path, k: int) -> None:
     io.write_json(out, {"task_model": model, "balance": balance})
 
 
+def reward_weights(config: Config):
+    """The Eq. 6 weights of the planner config (the plan's objective and the reported cost)."""
+    from pipeline.task import Eq6Weights
+
+    p = config.planner
+    return Eq6Weights(state=np.array(p.weights.as_list()), control=p.control_weight,
+                      transition=np.array(p.transition_weights.as_list()))
+
+
 def planner_settings(config: Config):
     """The planner's settings from the config."""
     from stages.plan import PlannerSettings
 
     p = config.planner
     return PlannerSettings(
-        knot_spacing_frames=p.knot_spacing_frames, weights=np.array(p.weights.as_list()),
-        control_weight=p.control_weight,
-        transition_weights=np.array(p.transition_weights.as_list()),
+        knot_spacing_frames=p.knot_spacing_frames, reward=reward_weights(config),
         workspace_m=config.robot.hand.workspace_m, workspace_margin_m=p.workspace_margin_m,
         workspace_weight=p.workspace_weight, accel_limit=config.robot.hand.accel_limit_m_s2,
         max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
@@ -202,15 +209,12 @@ def evaluate(config: Config, job: Path, k: int) -> None:
         io.write_json(folder / "learner.json", _previous(job, k))
         io.write_npz(folder / "database.npz", rows=previous_db)
         return
-    p = config.planner
     record = io.load_record(folder / "record.npz")
     the_plan = io.load_plan(folder / "plan.npz")
     model = io.load_model(folder / "model.json")
     evaluation = evaluate_trial(record, the_plan, EvaluationSettings(
         hold_s=config.success.hold_s, success_angle=config.success.angle_rad,
-        capture_angle=config.capture.angle_rad, weights=np.array(p.weights.as_list()),
-        control_weight=p.control_weight,
-        transition_weights=np.array(p.transition_weights.as_list()),
+        capture_angle=config.capture.angle_rad, reward=reward_weights(config),
     ))
     a = config.adjust
     learner = next_learner_state(
@@ -284,5 +288,3 @@ def run_trials(config: Config, job: Path) -> dict:
             break
     return summarize(config, job, config.trials.max)
 
-
-__all__ = ["FRAME_DT", "InputError", "run_trials", "summarize"]

@@ -6,6 +6,8 @@ capture region (§5); the reward is the deviation from the demonstration plus ef
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from pipeline.vocabulary import THETA, THETA_DOT
@@ -39,34 +41,27 @@ def in_capture_region(
     )
 
 
-def eq6_residuals(
-    states: np.ndarray,
-    accel: np.ndarray,
-    target: np.ndarray,
-    weights: np.ndarray,
-    control_weight: float,
-    transition_weights: np.ndarray,
-) -> np.ndarray:
-    """Residuals whose squared sum is the Eq. 6 cost with diagonal weights.
+@dataclass(frozen=True)
+class Eq6Weights:
+    """Diagonal weights of the Eq. 6 reward: state deviation, effort, and the transition state.
 
-    `states` and `target` are frames 0..N, `accel` frames 0..N-1; the last frame (the planned
-    transition to balance) is weighted by `transition_weights` on top of `weights`.
+    The last planned frame (the transition to balance) is weighted by `transition` on top of
+    `state`.
     """
-    deviation = states[1:] - target[1:]
-    tracked = deviation * np.sqrt(weights)
-    terminal = deviation[-1] * np.sqrt(transition_weights)
-    effort = accel * np.sqrt(control_weight)
-    return np.concatenate([tracked.ravel(), terminal, effort])
 
+    state: np.ndarray
+    control: float
+    transition: np.ndarray
 
-def eq6_cost(
-    states: np.ndarray,
-    accel: np.ndarray,
-    target: np.ndarray,
-    weights: np.ndarray,
-    control_weight: float,
-    transition_weights: np.ndarray,
-) -> float:
-    """The Eq. 6 cost sum_k (x_k - x^d_k)^T W (x_k - x^d_k) + R u_k^2 (+ transition term)."""
-    residuals = eq6_residuals(states, accel, target, weights, control_weight, transition_weights)
-    return float(residuals @ residuals)
+    def residuals(self, states: np.ndarray, accel: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Residuals whose squared sum is the cost (states, target: frames 0..N; accel: 0..N-1)."""
+        deviation = states[1:] - target[1:]
+        tracked = deviation * np.sqrt(self.state)
+        terminal = deviation[-1] * np.sqrt(self.transition)
+        effort = accel * np.sqrt(self.control)
+        return np.concatenate([tracked.ravel(), terminal, effort])
+
+    def cost(self, states: np.ndarray, accel: np.ndarray, target: np.ndarray) -> float:
+        """Eq. 6: sum_k (x_k - x^d_k)^T W (x_k - x^d_k) + R u_k^2, plus the transition term."""
+        residuals = self.residuals(states, accel, target)
+        return float(residuals @ residuals)

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from pipeline.task import eq6_cost, height_fraction, wrap_angle
+from pipeline.task import Eq6Weights, height_fraction, wrap_angle
 from pipeline.vocabulary import FRAME_DT, Evaluation, LearnerState, Plan, TaskModel, TrialRecord
 
 
@@ -24,9 +24,7 @@ class EvaluationSettings:
     hold_s: float
     success_angle: float
     capture_angle: float
-    weights: np.ndarray
-    control_weight: float
-    transition_weights: np.ndarray
+    reward: Eq6Weights
 
 
 @dataclass(frozen=True)
@@ -80,8 +78,7 @@ def evaluate_trial(record: TrialRecord, plan: Plan, settings: EvaluationSettings
         outcome = "undershoot"
     n = plan.target.states.shape[0] - 1
     executed = record.true_states[: n + 1]
-    cost = eq6_cost(executed, record.commanded[:n], plan.target.states, settings.weights,
-                    settings.control_weight, settings.transition_weights)
+    cost = settings.reward.cost(executed, record.commanded[:n], plan.target.states)
     return Evaluation(
         success=bool(success), outcome=outcome,
         max_height=float(np.max(height_fraction(record.true_states[:, 0]))),

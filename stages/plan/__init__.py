@@ -16,7 +16,7 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 from scipy.optimize import least_squares
 
-from pipeline.task import eq6_residuals, in_capture_region
+from pipeline.task import Eq6Weights, in_capture_region
 from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
 
 # theta_dot[k+1] and its derivatives with respect to the state (4,) and u at frame k.
@@ -28,9 +28,7 @@ class PlannerSettings:
     """Weights and limits of the optimisation (see conf/planner)."""
 
     knot_spacing_frames: int
-    weights: np.ndarray
-    control_weight: float
-    transition_weights: np.ndarray
+    reward: Eq6Weights
     workspace_m: float
     workspace_margin_m: float
     workspace_weight: float
@@ -183,14 +181,14 @@ def plan_swing_up(
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         accel = basis @ q
         states, sens = rollout(predict, start, accel, basis)
-        tracked = eq6_residuals(states, accel, target.states, settings.weights,
-                                settings.control_weight, settings.transition_weights)
+        reward = settings.reward
+        tracked = reward.residuals(states, accel, target.states)
         excess = np.abs(states[1:, 2]) - limit
         beyond = excess > 0
         workspace = ws * np.where(beyond, excess, 0.0)
-        jac_states = sens[1:] * np.sqrt(settings.weights)[None, :, None]
-        jac_terminal = sens[-1] * np.sqrt(settings.transition_weights)[:, None]
-        jac_effort = basis * np.sqrt(settings.control_weight)
+        jac_states = sens[1:] * np.sqrt(reward.state)[None, :, None]
+        jac_terminal = sens[-1] * np.sqrt(reward.transition)[:, None]
+        jac_effort = basis * np.sqrt(reward.control)
         jac_workspace = ws * (beyond * np.sign(states[1:, 2]))[:, None] * sens[1:, 2]
         residuals = np.concatenate([tracked, workspace])
         jacobian = np.vstack([jac_states.reshape(-1, q.size), jac_terminal, jac_effort,

@@ -98,7 +98,6 @@ def execute(
     true_states = np.empty((n_frames + 1, 4))
     estimated = np.empty((n_frames + 1, 4))
     measured = np.empty((n_frames + 1, 2))
-    commanded = np.zeros(n_frames)
     hand_accel = np.zeros(n_frames)
     mode = np.zeros(n_frames, dtype=np.int8)
     at_limit = np.zeros(n_frames + 1, dtype=bool)
@@ -127,13 +126,13 @@ def execute(
         else:
             u = -PARK_BANDWIDTH**2 * servo.position - 2 * PARK_BANDWIDTH * servo.velocity
         u = float(np.clip(u, -accel_limit, accel_limit))
-        commanded[k] = u
         commands.values[k] = u
         velocity_before = world.hand_velocity()
         servo.frame(u, history)
         hand_accel[k] = (world.hand_velocity() - velocity_before) / FRAME_DT
     return TrialRecord(
         t=t, true_states=true_states, measured_t=t - delay_steps * world.timestep,
-        measured=measured, estimated=estimated, commanded=commanded, hand_accel=hand_accel,
+        measured=measured, estimated=estimated, commanded=commands.values[:n_frames].copy(),
+        hand_accel=hand_accel,
         mode=mode, at_limit=at_limit, switch_frame=switch, open_loop_frames=n_open,
     )

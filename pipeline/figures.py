@@ -14,8 +14,6 @@ Agg canvas only (no pyplot, no global backend switch), so importing `pipeline` s
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -67,17 +65,7 @@ def _outcome(job: Path, k: int) -> str:
 
 def _save(fig, path: Path) -> None:
     """Save a figure as PNG atomically: a temporary file in the same folder, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            fig.savefig(handle, format="png", dpi=DPI)
-        os.chmod(tmp, 0o644)  # mkstemp creates 0600; a figure is for everyone to read
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=DPI))
 
 
 def _range(arrays: list[np.ndarray]) -> tuple[float, float]:

@@ -5,10 +5,12 @@ Arrays go to `.npz` (loaded without pickle), scalars and small records to JSON.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import os
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -27,23 +29,35 @@ from pipeline.vocabulary import (
 )
 
 
-def _atomic_write(path: Path, write) -> None:
-    """Write through a temporary file in the same folder, then rename over `path`."""
+@contextlib.contextmanager
+def atomic_output(path: Path) -> Iterator[Path]:
+    """Yield a temporary path beside `path`; on success rename it over `path`, else remove it."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    tmp = Path(name)
     try:
-        with os.fdopen(fd, "wb") as handle:
-            write(handle)
+        yield tmp
+        # mkstemp makes the file private (0600); give it the permissions of an ordinary file.
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
+
+
+def atomic_write(path: Path, write) -> None:
+    """Write a file through `write(handle)` so that it appears complete or not at all."""
+    with atomic_output(path) as tmp, open(tmp, "wb") as handle:
+        write(handle)
 
 
 def write_bytes(path: Path, data: bytes) -> None:
     """Atomically write a file."""
-    _atomic_write(path, lambda f: f.write(data))
+    atomic_write(path, lambda f: f.write(data))
 
 
 def write_text(path: Path, text: str) -> None:
@@ -63,7 +77,7 @@ def read_json(path: Path) -> Any:
 
 def write_npz(path: Path, **arrays: Any) -> None:
     """Atomically write arrays to an `.npz`."""
-    _atomic_write(path, lambda f: np.savez(f, **{k: np.asarray(v) for k, v in arrays.items()}))
+    atomic_write(path, lambda f: np.savez(f, **{k: np.asarray(v) for k, v in arrays.items()}))
 
 
 def read_npz(path: Path) -> dict[str, np.ndarray]:

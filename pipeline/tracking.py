@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import time
 import uuid
 from collections.abc import Iterator
@@ -298,22 +297,13 @@ def _save_recording(path: Path, application: str, recording_id: str, name: str, 
     """Write one .rrd atomically: stream into a temporary file, then rename over `path`."""
     import rerun as rr
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with io.atomic_output(Path(path)) as tmp:
         rec = rr.RecordingStream(application, recording_id=recording_id)
-        rec.save(tmp, default_blueprint=blueprint)
+        rec.save(str(tmp), default_blueprint=blueprint)
         rec.send_recording_name(name)
         log(rec)
         rec.flush()
         rec.disconnect()
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _ran(job: Path, trials: list[int]) -> list[int]:

@@ -46,5 +46,39 @@ def main(cfg: DictConfig) -> float:
     return float(trials or 0)
 
 
+@exit_on_input_error
+def preflight(argv: list[str]) -> None:
+    """Check every config override (each value of a sweep) before Hydra starts any job.
+
+    Hydra itself reports an unknown group option or key on several lines with exit status 1,
+    after creating job folders; here it is one line naming the override, status 2, nothing
+    written. Overrides of Hydra's own settings (hydra.*, hydra/...) are left to Hydra.
+    """
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    from pipeline.config import compose
+    from pipeline.vocabulary import InputError
+
+    given = [a for a in argv if "=" in a and not a.startswith("-")
+             and not a.lstrip("+~").startswith("hydra")]
+    try:
+        overrides = OverridesParser.create().parse_overrides(given)
+    except HydraException as error:
+        raise InputError(f"config override: {str(error).splitlines()[0]}") from None
+    for override in overrides:
+        key = override.get_key_element()
+        values = (list(override.sweep_string_iterator()) if override.is_sweep_override()
+                  else [override.get_value_element_as_str()])
+        for value in values:
+            try:
+                compose([f"{key}={value}"])
+            except InputError as error:
+                raise InputError(f"{error} (from override {override.input_line!r})") from None
+
+
 if __name__ == "__main__":
+    import sys
+
+    preflight(sys.argv[1:])
     main()

@@ -47,6 +47,8 @@ def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
     ("robot.pendulum.rod_length_m=-0.3", "robot.pendulum.rod_length_m"),
     ("robot.physics_hz=0", "robot.physics_hz"),
     ("smoothing.swing=0", "smoothing.swing"),
+    ("model=nosuch", "model/nosuch"),
+    ("+nosuch=1", "nosuch"),
 ])
 def test_impossible_config_value_is_one_line_exit_2(tmp_path, override, field):
     """A bad value stops before anything runs: one line naming the field, status 2, no job."""
@@ -55,6 +57,19 @@ def test_impossible_config_value_is_one_line_exit_2(tmp_path, override, field):
     lines = [line for line in result.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and field in lines[0] and "Traceback" not in result.stderr
     assert not (tmp_path / "job").exists()
+
+
+def test_bad_value_inside_a_sweep_stops_the_whole_multirun(tmp_path):
+    """Every value of a sweep is checked before Hydra starts any job."""
+    result = subprocess.run(
+        [sys.executable, "-m", "pipeline.run", "-m", f"hydra.sweep.dir={tmp_path}/sweep",
+         "seed=0,1", "trials.max=3,0"],
+        capture_output=True, text=True, cwd=PROJECT_ROOT, timeout=600,
+    )
+    assert result.returncode == 2
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and "trials.max" in lines[0]
+    assert not (tmp_path / "sweep").exists()
 
 
 def test_malformed_demo_file_is_one_line_exit_2(tmp_path):

@@ -306,9 +306,18 @@ class Config:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def job_name(self) -> str:
-        """A run name from the user's choices, e.g. parametric-one_pump-delta_theta-seed0."""
-        parts = [self.model.kind, self.demo.name, self.adjust.strategy, self.robot.name]
-        return "-".join(parts) + f"-seed{self.seed}"
+        """A run name from the user's choices (see `job_name`)."""
+        return job_name(self.as_dict())
+
+
+def job_name(config: dict[str, Any]) -> str:
+    """A job's name from its choices, e.g. parametric-one_pump-delta_theta-default-seed0.
+
+    Takes the plain config (as summary.json carries it), so readers of finished jobs share it.
+    """
+    parts = [config["model"]["kind"], config["demo"]["name"], config["adjust"]["strategy"],
+             config["robot"]["name"]]
+    return "-".join(str(p) for p in parts) + f"-seed{config['seed']}"
 
 
 def validate(raw: Any) -> Config:

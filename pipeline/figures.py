@@ -74,11 +74,11 @@ def _range(arrays: list[np.ndarray]) -> tuple[float, float]:
 
 
 def _job_name(job: Path, summary: dict) -> str:
-    """The job's name from its config choices (as Config.job_name), else the folder name."""
+    """The job's name from its config choices (`pipeline.config.job_name`), else the folder's."""
+    from pipeline.config import job_name
+
     try:
-        c = summary["config"]
-        parts = [c["model"]["kind"], c["demo"]["name"], c["adjust"]["strategy"], c["robot"]["name"]]
-        return "-".join(str(p) for p in parts) + f"-seed{c['seed']}"
+        return job_name(summary["config"])
     except (KeyError, TypeError):
         return Path(job).name
 

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from pipeline import io
+from pipeline.config import job_name
 from pipeline.vocabulary import FRAME_DT, THETA, X
 
 MAX_PARAM_VALUE = 500  # MLflow's historical param value limit (3.x allows 6000); stay portable
@@ -104,13 +105,6 @@ def flatten(config: dict, prefix: str = "") -> Iterator[tuple[str, str]]:
             yield f"{prefix}{key}", _param_value(value)
 
 
-def run_name(config: dict) -> str:
-    """The job's run name from its choices, as Config.job_name: model-demo-adjust-robot-seedN."""
-    parts = [config["model"]["kind"], config["demo"]["name"], config["adjust"]["strategy"],
-             config["robot"]["name"]]
-    return "-".join(str(p) for p in parts) + f"-seed{config['seed']}"
-
-
 def _numeric(value: Any) -> float | None:
     """A metric value: numbers as float, booleans as 0/1, anything else None."""
     if isinstance(value, bool):
@@ -175,7 +169,7 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         metrics += [(k, v, trial["trial"]) for k, v, _ in _trial_metrics(trial)
                     if not isinstance(trial[k], bool)]
 
-    with mlflow.start_run(experiment_id=experiment_id, run_name=run_name(config),
+    with mlflow.start_run(experiment_id=experiment_id, run_name=job_name(config),
                           tags=tags) as parent:
         parent_id = parent.info.run_id
         _log_batch(client, parent_id, params, metrics)
@@ -325,7 +319,7 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
     summary = io.read_json(summary_path) if summary_path.exists() else {}
     config = summary.get("config", {})
     digest = summary.get("config_digest") or uuid.uuid4().hex[:16]
-    name = run_name(config) if config else job.name
+    name = job_name(config) if config else job.name
     geometry = _geometry(config)
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
     ran = _ran(job, trials)

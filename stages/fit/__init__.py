@@ -67,8 +67,8 @@ def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.n
     "frame_start" is the paper's literal theta_k. "mid_frame" is theta_k + dt theta_dot_k / 2:
     at 60 Hz the fast upswing moves theta by up to 0.17 rad in a frame, and the start-of-frame
     angle biases the regression (measured here: the gravity and hand coefficients come out
-    10% apart when fitted separately), which the planner's sensitivity near upright turns
-    into overshoot; at mid-frame they agree within 4% and trial 2 mostly succeeds.
+    10% apart when fitted separately, 5% apart at mid-frame), which the planner's sensitivity
+    near upright turns into overshoot.
     """
     if angle_at == "mid_frame":
         return theta + 0.5 * FRAME_DT * theta_dot
@@ -81,9 +81,10 @@ def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarra
     Summing theta_dot[m+1] - theta_dot[m] = -a1 theta_dot[m] + a2 f[m] over frames k..k+w-1
     gives theta_dot[k+w] - theta_dot[k] = -a1 (theta[k+w] - theta[k]) / dt + a2 sum f[m]. The
     regressors then come from angles and the exact commands, not from estimated velocities,
-    whose noise would bias a one-step regression (errors in variables: measured here, a1 came
-    out 0.034 and a2 2% low; summed over 6 frames a1 = 0.007, a2 within 1% of the true-state
-    fit). Windows never cross a gap (a left-out frame) or a trial boundary.
+    whose noise biases a one-step regression on them (errors in variables: measured here, a1
+    came out 0.034 and a2 2% low); the longer sum also averages the noise of the target
+    (seeds 0-9 succeed by trial 3 for 9 of 10 with 6 frames, 7 of 10 with 1). Windows never
+    cross a gap (a left-out frame) or a trial boundary.
     """
     gravity_term = _gravity_term(rows, angle_at)
     regressors, targets = [], []

@@ -46,6 +46,22 @@ model:
   kind: parametric
   angle_at: mid_frame
   window_frames: 6
+  trial_smoothing: 1.0e-06
+  lwr:
+    bandwidths: null
+    oversmoothing: 2.0
+    ridge: 0.001
+    cutoff: 4.0
+    search:
+      multipliers:
+      - 0.25
+      - 0.5
+      - 1.0
+      - 2.0
+      - 4.0
+      - .inf
+      folds: 5
+      sweeps: 2
 planner:
   knot_spacing_frames: 6
   weights:
@@ -61,7 +77,11 @@ planner:
     x_dot: 2.0
   workspace_margin_m: 0.05
   workspace_weight: 1000000.0
+  braking_fraction: 0.5
   max_iterations: 200
+  support:
+    weight: 100.0
+    min_relative: 0.5
 adjust:
   strategy: delta_theta
   initial: 0.5
@@ -69,6 +89,7 @@ adjust:
   stall:
     min_height_gain: 0.02
     min_parameter_change: 0.01
+    min_plan_change: 0.02
 tracking:
   enabled: true
   uri: null
@@ -88,7 +109,6 @@ balance:
   r: 1.5
 smoothing:
   swing: 1.0e-05
-  trials: 1.0e-06
   balance: 0.001
 success:
   hold_s: 5.0

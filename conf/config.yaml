@@ -34,10 +34,7 @@ smoothing:
   # balancing data a one-step regression on cross-validated smoothing is biased badly by the
   # errors in its inputs (the human's balancing hand moves below about 3 Hz).
   swing: 1.0e-5  # demonstrations (velocity error ~0.13 rad/s at 0.01 rad noise)
-  # Robot trials, for the Eq. 1 regression: heavier smoothing shrinks the accelerations and
-  # biases a2 low (measured on a perfect-servo robot, one-step fit: 0.549 at 1e-5, 0.556 at
-  # 1e-6, 0.561 at 1e-7, ideal 0.564), and a 2-3% low a2 is enough for plans to overshoot.
-  trials: 1.0e-6
+  # (robot trials are smoothed as the task model needs: `model.trial_smoothing`)
   balance: 1.0e-3  # balancing data for Eq. 3
 
 success:

@@ -144,18 +144,59 @@ class DemoConfig:
 
 
 @dataclass
+class BandwidthSearchConfig:
+    multipliers: list[float] = field(
+        default_factory=lambda: [0.25, 0.5, 1.0, 2.0, 4.0, float("inf")])
+    folds: int = 5
+    sweeps: int = 2
+
+
+@dataclass
+class LwrConfig:
+    bandwidths: list[float] | None = None
+    oversmoothing: float = 2.0
+    ridge: float = 1.0e-3
+    cutoff: float = 4.0
+    search: BandwidthSearchConfig = field(default_factory=BandwidthSearchConfig)
+
+    def __post_init__(self) -> None:
+        if self.bandwidths is not None:
+            if len(self.bandwidths) != 5:
+                raise InputError(f"config model.lwr.bandwidths has {len(self.bandwidths)} "
+                                 "entries: expected 5 (theta, theta_dot, x, x_dot, u)")
+            for i, value in enumerate(self.bandwidths):
+                _positive(f"model.lwr.bandwidths[{i}]", value)
+        _positive("model.lwr.oversmoothing", self.oversmoothing)
+        _positive("model.lwr.ridge", self.ridge)
+        _positive("model.lwr.cutoff", self.cutoff)
+        if not self.search.multipliers:
+            raise InputError("config model.lwr.search.multipliers is empty: expected values > 0")
+        for i, value in enumerate(self.search.multipliers):
+            _positive(f"model.lwr.search.multipliers[{i}]", value)
+        if self.search.folds < 2:
+            raise InputError(
+                f"config model.lwr.search.folds = {self.search.folds!r}: expected >= 2")
+        if self.search.sweeps < 1:
+            raise InputError(
+                f"config model.lwr.search.sweeps = {self.search.sweeps!r}: expected >= 1")
+
+
+@dataclass
 class ModelConfig:
     kind: str = "parametric"
-    angle_at: str = "mid_frame"
-    window_frames: int = 6
+    angle_at: str = "mid_frame"  # Eq. 1 (parametric)
+    window_frames: int = 6  # Eq. 1 (parametric)
+    trial_smoothing: float = 1.0e-6  # smoothing-spline penalty for the robot trials' states
+    lwr: LwrConfig = field(default_factory=LwrConfig)  # nonparametric
 
     def __post_init__(self) -> None:
         if self.window_frames < 1:
             raise InputError(
                 f"config model.window_frames = {self.window_frames!r}: expected an integer >= 1"
             )
-        _one_of("model.kind", self.kind, ("parametric",))
+        _one_of("model.kind", self.kind, ("parametric", "nonparametric"))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
+        _positive("model.trial_smoothing", self.trial_smoothing)
 
 
 @dataclass
@@ -171,6 +212,12 @@ class StateWeights:
 
 
 @dataclass
+class SupportConfig:
+    weight: float = 0.0
+    min_relative: float = 0.5
+
+
+@dataclass
 class PlannerConfig:
     knot_spacing_frames: int = 6
     weights: StateWeights = field(default_factory=StateWeights)
@@ -178,7 +225,9 @@ class PlannerConfig:
     transition_weights: StateWeights = field(default_factory=StateWeights)
     workspace_margin_m: float = 0.05
     workspace_weight: float = 1.0e4
+    braking_fraction: float = 0.5
     max_iterations: int = 200
+    support: SupportConfig = field(default_factory=SupportConfig)
 
     def __post_init__(self) -> None:
         if self.knot_spacing_frames < 1:
@@ -191,6 +240,11 @@ class PlannerConfig:
         _non_negative("planner.control_weight", self.control_weight)
         _non_negative("planner.workspace_margin_m", self.workspace_margin_m)
         _non_negative("planner.workspace_weight", self.workspace_weight)
+        if not 0 < self.braking_fraction <= 1:
+            raise InputError(f"config planner.braking_fraction = {self.braking_fraction!r}: "
+                             "expected a value in (0, 1]")
+        _non_negative("planner.support.weight", self.support.weight)
+        _positive("planner.support.min_relative", self.support.min_relative)
         if self.max_iterations < 1:
             raise InputError(
                 f"config planner.max_iterations = {self.max_iterations!r}: expected >= 1"
@@ -201,6 +255,7 @@ class PlannerConfig:
 class StallConfig:
     min_height_gain: float = 0.02
     min_parameter_change: float = 0.01
+    min_plan_change: float = 0.02
 
 
 @dataclass
@@ -211,10 +266,11 @@ class AdjustConfig:
     stall: StallConfig = field(default_factory=StallConfig)
 
     def __post_init__(self) -> None:
-        _one_of("adjust.strategy", self.strategy, ("none", "delta_theta"))
+        _one_of("adjust.strategy", self.strategy, ("none", "delta_theta", "c"))
         _non_negative("adjust.step", self.step)
         _non_negative("adjust.stall.min_height_gain", self.stall.min_height_gain)
         _non_negative("adjust.stall.min_parameter_change", self.stall.min_parameter_change)
+        _non_negative("adjust.stall.min_plan_change", self.stall.min_plan_change)
 
 
 @dataclass
@@ -260,12 +316,10 @@ class BalanceConfig:
 @dataclass
 class SmoothingConfig:
     swing: float = 1.0e-5
-    trials: float = 1.0e-6
     balance: float = 1.0e-3
 
     def __post_init__(self) -> None:
         _positive("smoothing.swing", self.swing)
-        _positive("smoothing.trials", self.trials)
         _positive("smoothing.balance", self.balance)
 
 

@@ -124,11 +124,23 @@ def fit(config: Config, job: Path, k: int) -> None:
         return _skip(out)
     rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
     model = fit_task_model(config.model.kind, rows, config.model.angle_at,
-                           config.model.window_frames)
+                           config.model.window_frames, local_model_settings(config))
     b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
     balance = fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
                           list(config.balance.q), config.balance.r)
     io.write_json(out, {"task_model": model, "balance": balance})
+
+
+def local_model_settings(config: Config):
+    """The nonparametric model's settings from the config."""
+    from stages.fit import LocalModelSettings
+    from stages.fit.lwr import BandwidthSearch
+
+    m = config.model.lwr
+    search = BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps)
+    fixed = None if m.bandwidths is None else tuple(m.bandwidths)
+    return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
+                              search=search, bandwidths=fixed)
 
 
 def reward_weights(config: Config):
@@ -142,15 +154,17 @@ def reward_weights(config: Config):
 
 def planner_settings(config: Config):
     """The planner's settings from the config."""
-    from stages.plan import PlannerSettings
+    from stages.plan import DataSupport, PlannerSettings
 
     p = config.planner
     return PlannerSettings(
         knot_spacing_frames=p.knot_spacing_frames, reward=reward_weights(config),
         workspace_m=config.robot.hand.workspace_m, workspace_margin_m=p.workspace_margin_m,
         workspace_weight=p.workspace_weight, accel_limit=config.robot.hand.accel_limit_m_s2,
+        braking_accel=p.braking_fraction * config.robot.hand.accel_limit_m_s2,
         max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
         capture_velocity=config.capture.velocity_rad_s,
+        support=DataSupport(weight=p.support.weight, min_relative=p.support.min_relative),
     )
 
 
@@ -169,7 +183,8 @@ def plan(config: Config, job: Path, k: int) -> None:
         result = imitation_plan(demo, target)
     else:
         start = np.array([-np.pi, 0.0, 0.0, 0.0])
-        result = plan_swing_up(model, target, demo, start, planner_settings(config))
+        rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+        result = plan_swing_up(model, target, demo, start, planner_settings(config), rows)
     io.save_plan(out, result)
 
 
@@ -218,14 +233,14 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     ))
     a = config.adjust
     learner = next_learner_state(
-        _previous(job, k), k, the_plan.kind, model, record, evaluation,
+        _previous(job, k), k, the_plan, model, record, evaluation,
         AdjustSettings(a.strategy, a.initial, a.step, a.stall.min_height_gain,
-                       a.stall.min_parameter_change),
+                       a.stall.min_parameter_change, a.stall.min_plan_change),
         config.capture.angle_rad,
     )
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
-    rows = training_rows(record, k, config.smoothing.trials)
+    rows = training_rows(record, k, config.model.trial_smoothing)
     io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
 
 
@@ -243,14 +258,26 @@ def trial_summary(config: Config, job: Path, k: int) -> dict | None:
         "trial": k, "kind": the_plan.kind, "success": evaluation["success"],
         "outcome": evaluation["outcome"], "max_height": evaluation["max_height"],
         "alpha1": model["alpha1"], "alpha2": model["alpha2"],
+        **{f"bandwidth_{name}": value for name, value in (model.get("bandwidths") or {}).items()},
+        **{f"cv_bandwidth_{name}": value
+           for name, value in (model.get("cv_bandwidths") or {}).items()},
+        "cv_rmse": model.get("cv_rmse"),
         "delta_theta": the_plan.target.delta_theta, "c": the_plan.target.c,
         "cost": evaluation["cost"], "plan_cost": None if np.isnan(the_plan.cost) else the_plan.cost,
         "transition_deviation": evaluation["transition_deviation"],
         "balanced_s": evaluation["balanced_s"],
-        "stalled": next((h["stalled"] for h in io.read_json(folder / "learner.json")["history"]
-                         if h["trial"] == k), False),
+        **_stall_entry(folder, k),
         "plan_reaches_capture": the_plan.reaches_capture,
     }
+
+
+def _stall_entry(folder: Path, k: int) -> dict:
+    """Trial k's stall verdict from the learner history: stalled, why, and the plan change."""
+    entry = next((h for h in io.read_json(folder / "learner.json")["history"] if h["trial"] == k),
+                 {})
+    return {"stalled": entry.get("stalled", False),
+            "stall_reasons": ",".join(entry.get("stall_reasons", [])),
+            "plan_change": entry.get("plan_change")}
 
 
 def summarize(config: Config, job: Path, n_trials: int) -> dict:
@@ -268,7 +295,7 @@ def summarize(config: Config, job: Path, n_trials: int) -> dict:
         "success": summary["success"], "trials_to_success": success,
         "trials_run": len(trials), "final_max_height": last.get("max_height"),
         "final_alpha1": last.get("alpha1"), "final_alpha2": last.get("alpha2"),
-        "final_delta_theta": last.get("delta_theta"),
+        "final_delta_theta": last.get("delta_theta"), "final_c": last.get("c"),
         "imitation_max_height": trials[0]["max_height"] if trials else None,
     })
     return summary

@@ -69,10 +69,14 @@ class BalancePolicy:
 
 @dataclass(frozen=True)
 class TaskModel:
-    """A learned swing-up task model. Parametric: Eq. 1 with (alpha1, alpha2).
+    """A learned swing-up task model (§4).
 
-    `n_frames` is how many robot frames it was fitted on (0 before any trial); `angle_at`
-    where in the frame Eq. 1's angle terms are evaluated ("mid_frame" or "frame_start").
+    Parametric: Eq. 1 with (alpha1, alpha2); `angle_at` is where in the frame its angle terms
+    are evaluated ("mid_frame" or "frame_start"). Nonparametric: locally weighted regression
+    on the training database, with `bandwidths` per input (the cross-validated
+    `cv_bandwidths` times the oversmoothing factor), its `ridge` and kernel `cutoff`, and the
+    cross-validated RMSE of theta_dot[k+1]. `n_frames` is how many robot frames it was fitted
+    on (0 before any trial).
     """
 
     kind: str
@@ -80,6 +84,11 @@ class TaskModel:
     alpha2: float | None
     n_frames: int
     angle_at: str = "mid_frame"
+    bandwidths: dict[str, float] | None = None
+    cv_bandwidths: dict[str, float] | None = None
+    cv_rmse: float | None = None
+    ridge: float | None = None
+    cutoff: float | None = None
 
 
 @dataclass(frozen=True)
@@ -159,4 +168,5 @@ class LearnerState:
     low: float | None = None  # largest value known to undershoot
     high: float | None = None  # smallest value known to overshoot
     succeeded: bool = False
+    last_plan: list[float] | None = None  # hand accelerations of the last planned trial
     history: list[dict] = field(default_factory=list)

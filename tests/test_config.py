@@ -46,6 +46,14 @@ def _message(overrides: list[str]) -> str:
     ("smoothing.swing=0", "smoothing.swing"),
     ("balance.smoothing=0", "balance.smoothing"),  # moved to smoothing.balance: unknown now
     ("trials.max=abc", "trials.max"),
+    ("model.lwr.bandwidths=[0.5,0,1,1,1]", "model.lwr.bandwidths[1]"),
+    ("model.lwr.bandwidths=[0.5,1]", "model.lwr.bandwidths"),
+    ("model.lwr.oversmoothing=0", "model.lwr.oversmoothing"),
+    ("model.lwr.search.multipliers=[1,-2]", "model.lwr.search.multipliers[1]"),
+    ("model.lwr.search.folds=1", "model.lwr.search.folds"),
+    ("planner.support.min_relative=0", "planner.support.min_relative"),
+    ("planner.braking_fraction=0", "planner.braking_fraction"),
+    ("adjust.strategy=sideways", "adjust.strategy"),
     ("+foo=1", "foo"),
 ])
 def test_impossible_value_names_the_field(override, field):

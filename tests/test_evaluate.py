@@ -5,12 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.vocabulary import Evaluation, LearnerState, TaskModel, TrialRecord
+from pipeline.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
 from stages.evaluate import AdjustSettings, balanced_seconds, next_learner_state
 
 CAPTURE_ANGLE = 0.5
 DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
                              min_parameter_change=0.01)
+C_SCALING = AdjustSettings("c", initial=0.3, step=0.15, min_height_gain=0.02,
+                           min_parameter_change=0.01, min_plan_change=0.02)
 NONE = AdjustSettings("none", initial=0.0, step=0.0, min_height_gain=0.02,
                       min_parameter_change=0.01)
 # The paper's Table 1 (two-pump demonstration, parametric model): trial -> (alpha1, alpha2).
@@ -36,13 +38,21 @@ def evaluation(outcome: str, max_height: float) -> Evaluation:
                       balanced_s=5.0 if outcome == "success" else 0.0)
 
 
+def a_plan(kind: str = "planned", accel: np.ndarray | None = None) -> Plan:
+    """A plan of the given kind (the search only looks at its kind and accelerations)."""
+    accel = np.ones(40) if accel is None else accel
+    target = Target(states=np.zeros((41, 4)), delta_theta=0.0, c=0.0)
+    return Plan(kind=kind, accel=accel, states=np.zeros((41, 4)), target=target,
+                knots=np.empty(0), cost=0.0, iterations=0, reaches_capture=True)
+
+
 UNDERSHOOT = record(-1.2)  # the pendulum got to about 70% of the height
 OVERSHOOT = record(1.0)  # past upright by more than the capture angle
 
 
 def step(state: LearnerState, trial: int, outcome: str, height: float,
          adjust: AdjustSettings = DELTA_THETA, trace: TrialRecord | None = None,
-         alphas: tuple[float, float] | None = None):
+         alphas: tuple[float, float] | None = None, accel: np.ndarray | None = None):
     """Evaluate planned trial `trial` with the given outcome; return the next learner state.
 
     The model is Table 1's for that trial unless `alphas` is given.
@@ -50,14 +60,14 @@ def step(state: LearnerState, trial: int, outcome: str, height: float,
     a1, a2 = alphas or TABLE_1.get(trial, TABLE_1[5])
     model = TaskModel(kind="parametric", alpha1=a1, alpha2=a2, n_frames=50 * trial)
     trace = trace or (OVERSHOOT if outcome == "overshoot" else UNDERSHOOT)
-    return next_learner_state(state, trial, "planned", model, trace,
+    return next_learner_state(state, trial, a_plan(accel=accel), model, trace,
                               evaluation(outcome, height), adjust, CAPTURE_ANGLE)
 
 
 def after_imitation() -> LearnerState:
     """The learner after trial 1 (imitation: never adjusts)."""
     model = TaskModel(kind="parametric", alpha1=None, alpha2=None, n_frames=0)
-    state = next_learner_state(LearnerState(), 1, "imitation", model, UNDERSHOOT,
+    state = next_learner_state(LearnerState(), 1, a_plan("imitation"), model, UNDERSHOOT,
                                evaluation("undershoot", 0.3), DELTA_THETA, CAPTURE_ANGLE)
     assert state.delta_theta == 0.0 and not state.adjusting
     return state
@@ -137,3 +147,40 @@ def test_balanced_seconds_counts_the_hold_after_the_switch():
     assert balanced_seconds(trace, 0.35) == pytest.approx(60 / 60.0)
     trace.switch_frame = -1
     assert balanced_seconds(trace, 0.35) == 0.0
+
+
+@pytest.mark.parametrize("first, sign", [("undershoot", 1.0), ("overshoot", -1.0)])
+def test_c_binary_search_in_both_directions(first, sign):
+    """§6.3: c starts at +-0.3 on a stall, steps by 0.15 until the outcome flips, then bisects."""
+    other = "overshoot" if first == "undershoot" else "undershoot"
+    heights = {"undershoot": 0.8, "overshoot": 1.0}
+    state = step(after_imitation(), 2, first, heights[first], adjust=C_SCALING)
+    state = step(state, 3, first, heights[first], adjust=C_SCALING)
+    assert state.adjusting and state.c == pytest.approx(sign * 0.3)
+    assert state.delta_theta == 0.0  # the other task parameter is left alone
+    state = step(state, 4, first, heights[first], adjust=C_SCALING)
+    assert state.c == pytest.approx(sign * 0.45)
+    state = step(state, 5, other, heights[other], adjust=C_SCALING)
+    assert state.c == pytest.approx(sign * 0.375)
+    assert [h["c"] for h in state.history] == pytest.approx([0, 0, 0, sign * 0.3, sign * 0.45])
+
+
+def test_an_unchanged_plan_is_a_stall_for_a_model_without_parameters():
+    """The paper's nonparametric stall: new data, but the planned trajectory does not change."""
+    model_free = TaskModel(kind="nonparametric", alpha1=None, alpha2=None, n_frames=100)
+    accel = np.sin(np.linspace(0, 6, 40))
+    state = after_imitation()
+    for trial, height, change in ((2, 0.6, 0.0), (3, 0.8, 0.01)):
+        state = next_learner_state(state, trial, a_plan(accel=accel * (1 + change)), model_free,
+                                   UNDERSHOOT, evaluation("undershoot", height), C_SCALING,
+                                   CAPTURE_ANGLE)
+    assert state.history[-1]["plan_change"] == pytest.approx(0.01)
+    assert state.history[-1]["stall_reasons"] == ["plan_frozen"]
+    assert state.adjusting and state.c == pytest.approx(0.3)
+
+
+def test_the_baseline_records_stalls_without_adjusting():
+    state = step(after_imitation(), 2, "undershoot", 0.80, adjust=NONE)
+    state = step(state, 3, "undershoot", 0.80, adjust=NONE)
+    assert state.history[-1]["stalled"] and "no_rise" in state.history[-1]["stall_reasons"]
+    assert not state.adjusting and state.delta_theta == 0.0 and state.c == 0.0

@@ -28,8 +28,9 @@ def test_params_yaml_is_the_composed_conf():
 def test_hydra_initialize_composes_every_group_option():
     """Tests compose configs the lightning-hydra-template way; each shipped option validates."""
     with initialize_config_dir(CONF, version_base="1.3"):
-        for override in ("adjust=none", "adjust=delta_theta", "tracking=off",
-                         "model=parametric", "demo=one_pump", "robot=default"):
+        for override in ("adjust=none", "adjust=delta_theta", "adjust=c", "tracking=off",
+                         "model=parametric", "model=nonparametric", "demo=one_pump",
+                         "robot=default"):
             config = validate(hydra_compose("config", overrides=[override]))
             assert config.trials.max == 8
 

@@ -37,7 +37,7 @@ def test_plan_ends_in_the_capture_region_on_its_model(config, demo, plan):
     assert plan.states.shape == (demo.transition + 1, 4)
     np.testing.assert_array_equal(plan.states[0], START)
     # The states are the model's own rollout of the planned accelerations.
-    states, _ = rollout(theta_dot_model(MODEL), START, plan.accel)
+    states = rollout(theta_dot_model(MODEL), START, plan.accel).states
     np.testing.assert_allclose(plan.states, states, atol=1e-12)
     assert np.all(np.abs(plan.accel) <= config.robot.hand.accel_limit_m_s2 + 1e-9)
 
@@ -59,15 +59,15 @@ def test_rollout_sensitivities_match_central_differences(demo, angle_at):
     predict = theta_dot_model(model)
     _, basis = knot_basis(demo.transition, 6)
     knots = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
-    _, sens = rollout(predict, START, basis @ knots, basis)
+    sens = rollout(predict, START, basis @ knots, basis).sensitivities
     assert sens.shape == (demo.transition + 1, 4, knots.size)
     step = 1e-4
     numeric = np.empty_like(sens)
     for j in range(knots.size):
         dq = np.zeros_like(knots)
         dq[j] = step
-        plus, _ = rollout(predict, START, basis @ (knots + dq))
-        minus, _ = rollout(predict, START, basis @ (knots - dq))
+        plus = rollout(predict, START, basis @ (knots + dq)).states
+        minus = rollout(predict, START, basis @ (knots - dq)).states
         numeric[:, :, j] = (plus - minus) / (2 * step)
     # Per state variable and knot, relative to that sensitivity's largest value.
     scale = np.max(np.abs(numeric), axis=0, keepdims=True)

@@ -8,3 +8,7 @@ stall:
   min_height_gain: 0.02
   # ... or the model stopped changing (relative change of every parameter below this).
   min_parameter_change: 0.01
+  # ... or the plan stopped changing (relative RMS change of the planned hand acceleration
+  # below this: the paper's nonparametric stall, "the new data does not result in a changed
+  # planned trajectory").
+  min_plan_change: 0.02

@@ -1,3 +1,7 @@
+defaults:
+  - lwr: default  # unused by this model (every model config has the same keys for DVC)
+  - _self_
+
 # Eq. 1 fitted by linear regression on the swing-up segments of all robot trials so far.
 kind: parametric
 # Where in the 60 Hz frame Eq. 1's sin/cos terms take the angle: frame_start is the paper's
@@ -7,3 +11,8 @@ angle_at: mid_frame
 # Eq. 1 is regressed on sums over this many consecutive frames, so that its regressors come
 # from angles and exact commands instead of noisy estimated velocities (1 = one-step form).
 window_frames: 6
+# Smoothing penalty (scipy make_smoothing_spline `lam`) for the robot trials' states: heavier
+# smoothing shrinks the accelerations and biases a2 low (measured on a perfect-servo robot,
+# one-step fit: 0.549 at 1e-5, 0.556 at 1e-6, 0.561 at 1e-7, ideal 0.564), and a 2-3% low a2
+# is enough for plans to overshoot. The window sums average the noise this leaves.
+trial_smoothing: 1.0e-6

@@ -20,4 +20,14 @@ transition_weights:
   x_dot: 2.0
 workspace_margin_m: 0.05  # plans keep this far inside the workspace (stiff penalty: to 0.1 mm)
 workspace_weight: 1000000.0
+# ... and so does the point where the hand would stop, braking at this fraction of its
+# acceleration limit: the balance controller inherits the hand's speed at the transition.
+braking_fraction: 0.5
 max_iterations: 200
+# The data-support term for nonparametric models: planned frames whose model query has a
+# total kernel weight S, relative to the median over the stored points, below min_relative
+# pay weight * log(min_relative / S)^2. weight 0 turns it off. Parametric models are trusted
+# everywhere and ignore it.
+support:
+  weight: 100.0
+  min_relative: 0.5

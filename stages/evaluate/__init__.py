@@ -2,9 +2,11 @@
 
 Success is the pendulum staying near upright for several seconds with the hand inside the
 workspace. When model-based learning stops making progress (the highest point stops rising,
-or the model parameters stop changing, as in the paper's Table 1), direct task-level learning
-searches a task parameter: the shift of the desired angle at the planned transition, by binary
-search from 0.5 rad with an initial step of 0.2 rad, its direction set by undershoot vs overshoot.
+the model parameters stop changing as in the paper's Table 1, or the plan stops changing as in
+its nonparametric runs), direct task-level learning searches a task parameter by binary
+search, its direction set by undershoot vs overshoot: the shift of the desired angle at the
+planned transition (from 0.5 rad with an initial step of 0.2 rad), or the velocity scaling c
+of the demonstration (from c = 0.3).
 """
 
 from __future__ import annotations
@@ -31,11 +33,12 @@ class EvaluationSettings:
 class AdjustSettings:
     """The direct task-level learning strategy (conf/adjust)."""
 
-    strategy: str
+    strategy: str  # none | delta_theta | c: the LearnerState field searched
     initial: float
     step: float
     min_height_gain: float
     min_parameter_change: float
+    min_plan_change: float = 0.0
 
 
 def balanced_seconds(record: TrialRecord, success_angle: float) -> float:
@@ -95,61 +98,101 @@ def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle:
     return 1.0
 
 
-def stalled(history: list[dict], settings: AdjustSettings) -> bool:
-    """Model-based learning stopped making progress between the last two planned trials.
+def plan_change(plan: Plan, previous_accel: list[float] | None) -> float | None:
+    """Relative RMS change of the planned hand acceleration from the previous planned trial."""
+    if previous_accel is None or plan.kind != "planned":
+        return None
+    previous = np.asarray(previous_accel, dtype=float)
+    if previous.shape != plan.accel.shape:
+        return None
+    scale = max(float(np.sqrt(np.mean(previous**2))), 1e-9)
+    return float(np.sqrt(np.mean((plan.accel - previous) ** 2)) / scale)
 
-    Either the highest point did not rise by `min_height_gain`, or no model parameter changed
-    by more than `min_parameter_change` relative (the paper's Table 1, trials 3 and 4).
+
+def stall_reasons(history: list[dict], settings: AdjustSettings) -> list[str]:
+    """Why model-based learning stopped making progress between the last two planned trials.
+
+    "no_rise": the highest point did not rise by `min_height_gain`; "model_frozen": no model
+    parameter changed by more than `min_parameter_change` relative (the paper's Table 1,
+    trials 3 and 4); "plan_frozen": the planned hand motion changed by less than
+    `min_plan_change` (its nonparametric runs). Empty if learning is still progressing.
     """
     planned = [h for h in history if h["kind"] == "planned"]
     if len(planned) < 2:
-        return False
+        return []
     before, last = planned[-2], planned[-1]
-    no_rise = last["max_height"] - before["max_height"] < settings.min_height_gain
+    reasons = []
+    if last["max_height"] - before["max_height"] < settings.min_height_gain:
+        reasons.append("no_rise")
     changes = [abs(last[k] - before[k]) / max(abs(before[k]), 1e-9) for k in ("alpha1", "alpha2")
                if last.get(k) is not None and before.get(k) is not None]
-    frozen = bool(changes) and max(changes) < settings.min_parameter_change
-    return no_rise or frozen
+    if changes and max(changes) < settings.min_parameter_change:
+        reasons.append("model_frozen")
+    if last.get("plan_change") is not None and last["plan_change"] < settings.min_plan_change:
+        reasons.append("plan_frozen")
+    return reasons
+
+
+def stalled(history: list[dict], settings: AdjustSettings) -> bool:
+    """Model-based learning stopped making progress (see `stall_reasons`)."""
+    return bool(stall_reasons(history, settings))
 
 
 def next_learner_state(
     state: LearnerState,
     trial: int,
-    kind: str,
+    plan: Plan,
     model: TaskModel,
     record: TrialRecord,
     evaluation: Evaluation,
     adjust: AdjustSettings,
     capture_angle: float,
 ) -> LearnerState:
-    """What the next trial starts from: history, and the next Δθ of the binary search (§6.3)."""
+    """What the next trial starts from: history, and the next value of the binary search (§6.3).
+
+    The searched task parameter is the LearnerState field named by the strategy (`delta_theta`
+    or `c`). It starts at +-`initial` once learning stalls (+ after an undershoot: more
+    energy), steps by `step` in the direction the outcome asks for until one value is known to
+    undershoot and another to overshoot, then bisects between them.
+    """
     entry = {
-        "trial": trial, "kind": kind, "success": evaluation.success,
+        "trial": trial, "kind": plan.kind, "success": evaluation.success,
         "outcome": evaluation.outcome, "max_height": evaluation.max_height,
         "alpha1": model.alpha1, "alpha2": model.alpha2,
-        "delta_theta": state.delta_theta, "c": state.c, "stalled": False,
+        "plan_change": plan_change(plan, state.last_plan),
+        "delta_theta": state.delta_theta, "c": state.c, "stalled": False, "stall_reasons": [],
     }
     history = [*state.history, entry]
+    if plan.kind == "planned":
+        state = replace(state, last_plan=plan.accel.tolist())
     if evaluation.success:
         return replace(state, succeeded=True, history=history)
-    if adjust.strategy == "none" or kind != "planned":
+    if adjust.strategy == "none":
+        if plan.kind == "planned":
+            entry["stall_reasons"] = stall_reasons(history, adjust)
+            entry["stalled"] = bool(entry["stall_reasons"])
         return replace(state, history=history)
+    if plan.kind != "planned":
+        return replace(state, history=history)
+    name = adjust.strategy
+    value = getattr(state, name)
     direction = energy_direction(record, evaluation, capture_angle)
     if not state.adjusting:
-        if not stalled(history, adjust):
+        entry["stall_reasons"] = stall_reasons(history, adjust)
+        if not entry["stall_reasons"]:
             return replace(state, history=history)
         entry["stalled"] = True
-        low, high = (state.delta_theta, None) if direction > 0 else (None, state.delta_theta)
-        return replace(state, adjusting=True, delta_theta=direction * adjust.initial,
-                       step=adjust.step, low=low, high=high, history=history)
+        low, high = (value, None) if direction > 0 else (None, value)
+        return replace(state, adjusting=True, step=adjust.step, low=low, high=high,
+                       history=history, **{name: direction * adjust.initial})
     low, high = state.low, state.high
     if direction > 0:
-        low = state.delta_theta if low is None else max(low, state.delta_theta)
+        low = value if low is None else max(low, value)
     else:
-        high = state.delta_theta if high is None else min(high, state.delta_theta)
+        high = value if high is None else min(high, value)
     if low is not None and high is not None:
         value, step = 0.5 * (low + high), 0.5 * (high - low)
     else:
-        value, step = state.delta_theta + direction * state.step, state.step
-    return replace(state, delta_theta=float(value), step=float(step), low=low, high=high,
-                   history=history)
+        value, step = value + direction * state.step, state.step
+    return replace(state, step=float(step), low=low, high=high, history=history,
+                   **{name: float(value)})

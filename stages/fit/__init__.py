@@ -1,5 +1,8 @@
 """Stage `fit`: learn the task model (§4) and the balance policy (§5).
 
+Nonparametric (§4): locally weighted regression (`stages.fit.lwr`) predicting theta_dot[k+1]
+from (theta, theta_dot, x, x_dot, x_ddot) without Eq. 1's structure, its bandwidths tuned by
+cross-validation and then widened by the oversmoothing factor the planner needs (§7).
 Parametric: Eq. 1,
     theta_dot[k+1] = (1 - a1) theta_dot[k] + a2 (sin theta[k] + u[k] cos theta[k] / g),
 by linear regression on the swing-up segments of all robot trials so far, with the commanded
@@ -9,6 +12,8 @@ Balance: a local linear model of the Eq. 3 form fitted to balancing data; its LQ
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import control
 import numpy as np
@@ -22,9 +27,9 @@ from pipeline.vocabulary import (
     TaskModel,
     TrialRecord,
 )
+from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression, tune_bandwidths
 from stages.ingest import smooth
 
-# Columns of a training row: the state and command at frame k, and theta_dot at frame k+1.
 # Columns of a training row: the trial and frame k, the state and command at frame k, and
 # theta, theta_dot at frame k+1.
 ROW_COLUMNS = ("trial", "frame", "theta", "theta_dot", "x", "x_dot", "u", "theta_next",
@@ -116,13 +121,68 @@ def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 
                      angle_at=angle_at)
 
 
-def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame",
-                   window: int = 6) -> TaskModel:
+# Inputs of the nonparametric model, in the order of its bandwidths; theta is an angle.
+LWR_INPUTS = ("theta", "theta_dot", "x", "x_dot", "u")
+LWR_PERIODIC = (0,)
+
+
+@dataclass(frozen=True)
+class LocalModelSettings:
+    """The nonparametric model's hyperparameters and search (conf/model/nonparametric.yaml)."""
+
+    ridge: float
+    cutoff: float
+    oversmoothing: float
+    search: BandwidthSearch
+    bandwidths: tuple[float, ...] | None = None  # fixed instead of cross-validated
+
+
+def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """LWR inputs (theta, theta_dot, x, x_dot, u) and targets theta_dot[k+1] - theta_dot[k].
+
+    The model predicts theta_dot[k+1] as theta_dot[k] plus the locally weighted estimate of
+    the change, so that shrinking a local fit (ridge, oversmoothing) shrinks it towards "the
+    velocity stays" rather than towards the mean velocity of the neighbours.
+    """
+    inputs = rows[:, [THETA_K, THETA_DOT_K, 4, 5, U_K]]
+    return inputs, rows[:, THETA_DOT_NEXT] - rows[:, THETA_DOT_K]
+
+
+def local_model(model: TaskModel, rows: np.ndarray) -> LocallyWeightedRegression:
+    """The fitted LWR estimator of a nonparametric task model on its training rows."""
+    inputs, targets = lwr_data(rows)
+    # JSON has no infinity: an input left out is stored as null.
+    bandwidths = tuple(np.inf if model.bandwidths[name] is None else model.bandwidths[name]
+                       for name in LWR_INPUTS)
+    return LocallyWeightedRegression(bandwidths=bandwidths, periodic=LWR_PERIODIC,
+                                     ridge=model.ridge, cutoff=model.cutoff).fit(inputs, targets)
+
+
+def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskModel:
+    """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7)."""
+    inputs, targets = lwr_data(rows)
+    if settings.bandwidths is None:
+        tuned, rmse = tune_bandwidths(inputs, targets, LWR_PERIODIC, settings.ridge,
+                                      settings.search)
+    else:
+        tuned, rmse = np.asarray(settings.bandwidths, dtype=float), None
+    return TaskModel(
+        kind="nonparametric", alpha1=None, alpha2=None, n_frames=int(len(rows)),
+        cv_bandwidths=dict(zip(LWR_INPUTS, tuned.tolist(), strict=True)),
+        bandwidths=dict(zip(LWR_INPUTS, (tuned * settings.oversmoothing).tolist(), strict=True)),
+        cv_rmse=rmse, ridge=settings.ridge, cutoff=settings.cutoff,
+    )
+
+
+def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6,
+                   local: LocalModelSettings | None = None) -> TaskModel:
     """Stage `fit`: the task model of the configured kind from all training rows so far."""
     if len(rows) == 0:
         return TaskModel(kind=kind, alpha1=None, alpha2=None, n_frames=0, angle_at=angle_at)
     if kind == "parametric":
         return fit_parametric(rows, angle_at, window)
+    if kind == "nonparametric" and local is not None:
+        return fit_nonparametric(rows, local)
     raise ValueError(f"unknown model kind {kind!r}")
 
 

@@ -18,9 +18,28 @@ from scipy.optimize import least_squares
 
 from pipeline.task import Eq6Weights, in_capture_region
 from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
+from stages.fit import local_model
 
-# theta_dot[k+1] and its derivatives with respect to the state (4,) and u at frame k.
-ThetaDotModel = Callable[[np.ndarray, float], tuple[float, np.ndarray, float]]
+# One step of a learned model at (state (4,), u): theta_dot[k+1] and its gradient with respect
+# to (theta, theta_dot, x, x_dot, u), then the data support there and its gradient (None for a
+# parametric model, which is trusted everywhere).
+StepPrediction = tuple[float, np.ndarray, float | None, np.ndarray | None]
+ThetaDotModel = Callable[[np.ndarray, float], StepPrediction]
+
+
+@dataclass(frozen=True)
+class DataSupport:
+    """The planner's data-support term (§7's open question; conf/planner `support`).
+
+    The support S of a model query is its total kernel weight relative to the median over
+    the stored points themselves (1: as much data around it as around a typical stored
+    point). Each planned frame with S below `min_relative` pays
+    `weight * log(min_relative / S)^2`, which keeps the plan where the nonparametric model
+    has data. `weight` 0 turns it off.
+    """
+
+    weight: float
+    min_relative: float
 
 
 @dataclass(frozen=True)
@@ -33,9 +52,11 @@ class PlannerSettings:
     workspace_margin_m: float
     workspace_weight: float
     accel_limit: float
+    braking_accel: float
     max_iterations: int
     capture_angle: float
     capture_velocity: float
+    support: DataSupport = DataSupport(weight=0.0, min_relative=0.5)
 
 
 def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
@@ -46,27 +67,63 @@ def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
     a1, a2 = model.alpha1, model.alpha2
     lead = 0.5 * FRAME_DT if model.angle_at == "mid_frame" else 0.0
 
-    def predict(state: np.ndarray, u: float) -> tuple[float, np.ndarray, float]:
+    def predict(state: np.ndarray, u: float) -> StepPrediction:
         theta_dot = state[1]
         theta = state[0] + lead * theta_dot
         s, c = np.sin(theta), np.cos(theta)
         value = (1 - a1) * theta_dot + a2 * (s + u * c / GRAVITY)
         d_theta = a2 * (c - u * s / GRAVITY)
-        grad = np.array([d_theta, 1 - a1 + lead * d_theta, 0.0, 0.0])
-        return value, grad, a2 * c / GRAVITY
+        grad = np.array([d_theta, 1 - a1 + lead * d_theta, 0.0, 0.0, a2 * c / GRAVITY])
+        return value, grad, None, None
 
     return predict
 
 
-def theta_dot_model(model: TaskModel) -> ThetaDotModel:
-    """The one-step predictor of the given task model."""
+def lwr_theta_dot(model: TaskModel, rows: np.ndarray) -> ThetaDotModel:
+    """The nonparametric model as a one-step predictor: theta_dot plus the LWR change (§4).
+
+    Its support is relative to the median support of the stored points (see `DataSupport`).
+    """
+    estimator = local_model(model, rows)
+    typical = float(np.median(estimator.local_fit(estimator.X_).support))
+    query = np.empty((1, 5))
+
+    def predict(state: np.ndarray, u: float) -> StepPrediction:
+        query[0, :4], query[0, 4] = state, u
+        fit = estimator.local_fit(query)
+        grad = fit.gradient[0].copy()
+        grad[1] += 1.0
+        return (state[1] + fit.value[0], grad, float(fit.support[0]) / typical,
+                fit.support_gradient[0] / typical)
+
+    return predict
+
+
+def theta_dot_model(model: TaskModel, rows: np.ndarray | None = None) -> ThetaDotModel:
+    """The one-step predictor of the given task model (nonparametric: on its training rows)."""
     if model.kind == "parametric":
         return eq1_theta_dot(model)
+    if model.kind == "nonparametric" and rows is not None:
+        return lwr_theta_dot(model, rows)
     raise ValueError(f"unknown model kind {model.kind!r}")
 
 
+@dataclass(frozen=True)
+class Rollout:
+    """A model rollout: states 0..N, and with a parameter Jacobian their sensitivities.
+
+    `support` is the data support of each step's query (None for a parametric model) and
+    `support_jacobian` its derivative with respect to the parameters.
+    """
+
+    states: np.ndarray  # (N+1, 4)
+    sensitivities: np.ndarray | None  # (N+1, 4, P)
+    support: np.ndarray | None  # (N,)
+    support_jacobian: np.ndarray | None  # (N, P)
+
+
 def rollout(predict: ThetaDotModel, start: np.ndarray, accel: np.ndarray,
-            accel_jacobian: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+            accel_jacobian: np.ndarray | None = None) -> Rollout:
     """States 0..N under accelerations 0..N-1 and, optionally, d states / d parameters.
 
     The model gives theta_dot[k+1]; theta follows by the trapezoidal rule (velocities are
@@ -76,29 +133,56 @@ def rollout(predict: ThetaDotModel, start: np.ndarray, accel: np.ndarray,
     n = accel.size
     states = np.empty((n + 1, 4))
     states[0] = start
-    sens = None
+    sens = support = support_jac = None
     if accel_jacobian is not None:
         sens = np.zeros((n + 1, 4, accel_jacobian.shape[1]))
+        support_jac = np.zeros((n, accel_jacobian.shape[1]))
     h = FRAME_DT
+    a = np.zeros((4, 4))
+    a[2, 2], a[2, 3], a[3, 3] = 1.0, h, 1.0
     for k in range(n):
         s, u = states[k], accel[k]
-        theta_dot_next, grad, du = predict(s, u)
+        theta_dot_next, grad, weight, weight_grad = predict(s, u)
         states[k + 1] = (
             s[0] + 0.5 * h * (s[1] + theta_dot_next),
             theta_dot_next,
             s[2] + h * s[3] + 0.5 * h * h * u,
             s[3] + h * u,
         )
+        if weight is not None:
+            if support is None:
+                support = np.empty(n)
+            support[k] = weight
         if sens is not None:
-            a = np.zeros((4, 4))
-            a[1] = grad
-            a[0] = 0.5 * h * grad
+            a[1] = grad[:4]
+            a[0] = 0.5 * h * grad[:4]
             a[0, 0] += 1.0
             a[0, 1] += 0.5 * h
-            a[2, 2], a[2, 3], a[3, 3] = 1.0, h, 1.0
-            b = np.array([0.5 * h * du, du, 0.5 * h * h, h])
+            b = np.array([0.5 * h * grad[4], grad[4], 0.5 * h * h, h])
             sens[k + 1] = a @ sens[k] + np.outer(b, accel_jacobian[k])
-    return states, sens
+            if weight_grad is not None:
+                support_jac[k] = weight_grad[:4] @ sens[k] + weight_grad[4] * accel_jacobian[k]
+    if support is None:
+        support_jac = None
+    return Rollout(states, sens, support, support_jac)
+
+
+def support_residuals(run: Rollout, support: DataSupport) -> tuple[np.ndarray, np.ndarray]:
+    """The data-support term's residuals sqrt(weight) log(min_relative / S) where S is short.
+
+    A floor of 1e-3 min_relative on S bounds the penalty of a query with no data at all.
+    """
+    n_params = run.sensitivities.shape[2] if run.sensitivities is not None else 0
+    if support.weight <= 0 or run.support is None:
+        return np.empty(0), np.empty((0, n_params))
+    floor = 1e-3 * support.min_relative
+    s = np.maximum(run.support, floor)
+    short = run.support < support.min_relative
+    scale = np.sqrt(support.weight)
+    residuals = scale * np.where(short, np.log(support.min_relative / s), 0.0)
+    active = short & (run.support > floor)
+    jacobian = -scale * (active / s)[:, None] * run.support_jacobian
+    return residuals, jacobian
 
 
 def final_swing_start(theta: np.ndarray) -> int:
@@ -143,6 +227,18 @@ def knot_basis(n_frames: int, spacing: int) -> tuple[np.ndarray, np.ndarray]:
     return knots, basis
 
 
+def stopping_point(states: np.ndarray, braking_accel: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where the hand would stop braking at `braking_accel` from each state, and d/d x_dot.
+
+    x + x_dot |x_dot| / (2 a). The plan keeps this point, not only the hand, inside the
+    workspace: at the transition the balance controller takes over a moving hand, and a hand
+    planned to arrive near the limit at speed runs into it (measured: nonparametric plans ended
+    0.45 m out at 2-3 m/s, which no controller within the acceleration limit can stop).
+    """
+    x, x_dot = states[:, 2], states[:, 3]
+    return x + x_dot * np.abs(x_dot) / (2 * braking_accel), np.abs(x_dot) / braking_accel
+
+
 def optimise_knots(
     residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     knots0: np.ndarray,
@@ -168,10 +264,13 @@ def optimise_knots(
 
 def plan_swing_up(
     model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
-    settings: PlannerSettings,
+    settings: PlannerSettings, rows: np.ndarray | None = None,
 ) -> Plan:
-    """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo."""
-    predict = theta_dot_model(model)
+    """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo.
+
+    `rows` is the training database a nonparametric model answers its queries from.
+    """
+    predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
     _, basis = knot_basis(n, settings.knot_spacing_frames)
     seed = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
@@ -180,25 +279,29 @@ def plan_swing_up(
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         accel = basis @ q
-        states, sens = rollout(predict, start, accel, basis)
+        run = rollout(predict, start, accel, basis)
+        states, sens = run.states, run.sensitivities
         reward = settings.reward
         tracked = reward.residuals(states, accel, target.states)
-        excess = np.abs(states[1:, 2]) - limit
+        stop, d_stop = stopping_point(states[1:], settings.braking_accel)
+        excess = np.abs(stop) - limit
         beyond = excess > 0
         workspace = ws * np.where(beyond, excess, 0.0)
         jac_states = sens[1:] * np.sqrt(reward.state)[None, :, None]
         jac_terminal = sens[-1] * np.sqrt(reward.transition)[:, None]
         jac_effort = basis * np.sqrt(reward.control)
-        jac_workspace = ws * (beyond * np.sign(states[1:, 2]))[:, None] * sens[1:, 2]
-        residuals = np.concatenate([tracked, workspace])
+        jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
+        jac_workspace = ws * (beyond * np.sign(stop))[:, None] * jac_stop
+        support, jac_support = support_residuals(run, settings.support)
+        residuals = np.concatenate([tracked, workspace, support])
         jacobian = np.vstack([jac_states.reshape(-1, q.size), jac_terminal, jac_effort,
-                              jac_workspace])
+                              jac_workspace, jac_support])
         return residuals, jacobian
 
     knots, cost, iterations = optimise_knots(residuals_and_jacobian, seed,
                                              settings.accel_limit, settings.max_iterations)
     accel = basis @ knots
-    states, _ = rollout(predict, start, accel)
+    states = rollout(predict, start, accel).states
     return Plan(
         kind="planned", accel=accel, states=states, target=target, knots=knots, cost=cost,
         iterations=iterations,

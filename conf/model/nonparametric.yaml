@@ -1,0 +1,17 @@
+# §4 nonparametric model: locally weighted regression (local linear fits, Gaussian weights,
+# ridge on the slopes; options in lwr/default.yaml, e.g. model.lwr.oversmoothing=3) on the
+# database of all robot trials so far, predicting theta_dot[k+1] from
+# (theta, theta_dot, x, x_dot, x_ddot) with no knowledge of Eq. 1.
+defaults:
+  - lwr: default
+  - _self_
+
+kind: nonparametric
+# Smoothing penalty for the robot trials' states. LWR is fitted to one-step changes of
+# theta_dot, which the light smoothing of the parametric model leaves noisy: on a trial-1
+# recording, Eq. 1 explains the one-step changes to an RMSE of 0.40 rad/s at 1e-6, 0.14 at
+# 1e-5 (0.14 on the true states too).
+trial_smoothing: 1.0e-5
+# Eq. 1 options, unused by this model (every model config has the same keys for DVC's params).
+angle_at: mid_frame
+window_frames: 6

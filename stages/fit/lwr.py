@@ -1,0 +1,228 @@
+"""Locally weighted regression (Atkeson, Moore & Schaal 1997), the paper's nonparametric model.
+
+Every query gets its own local *linear* model, fitted by weighted least squares to the stored
+data with Gaussian weights in a per-input metric (one bandwidth per input) and a ridge term on
+the slopes, so that a query with few or collinear neighbours never needs a singular solve. The
+prediction's exact derivatives with respect to the query (the weights move with it) are what
+the planner's gradients need. Angles (`periodic` inputs) enter by their wrapped difference from
+the query, so a pendulum that goes all the way round meets its own data again.
+
+The estimator follows the scikit-learn API (fit/predict, get_params/set_params), so that
+scikit-learn's model selection tunes its bandwidths (`tune_bandwidths`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+from sklearn.base import BaseEstimator, RegressorMixin
+from sklearn.model_selection import GridSearchCV, KFold
+
+from pipeline.vocabulary import InputError
+
+
+@dataclass(frozen=True)
+class LocalFit:
+    """LWR answers for a batch of queries: value, gradient, and the data support (§4).
+
+    `support` is the total kernel weight of the stored points at the query, a count of the
+    data nearby (about 1 per point within a bandwidth); `support_gradient` its derivative.
+    """
+
+    value: np.ndarray  # (Q,)
+    gradient: np.ndarray  # (Q, D)
+    support: np.ndarray  # (Q,)
+    support_gradient: np.ndarray  # (Q, D)
+
+
+def wrapped(difference: np.ndarray) -> np.ndarray:
+    """An angle difference wrapped into [-pi, pi)."""
+    return (difference + np.pi) % (2 * np.pi) - np.pi
+
+
+class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
+    """Local linear regression with Gaussian weights, a ridge on the slopes and exact gradients.
+
+    `bandwidths` are per input, in the input's units, and `inf` leaves an input out (neither
+    in the distance nor in the local linear model); `periodic` lists inputs that are angles;
+    `ridge` regularises the slopes in bandwidth-scaled units; points beyond `cutoff` bandwidths
+    (weight below exp(-cutoff**2 / 2)) are left out, found with a KD-tree.
+    """
+
+    def __init__(self, bandwidths: tuple[float, ...] = (1.0,), periodic: tuple[int, ...] = (),
+                 ridge: float = 1e-3, cutoff: float = 4.0):
+        self.bandwidths = bandwidths
+        self.periodic = periodic
+        self.ridge = ridge
+        self.cutoff = cutoff
+
+    def _check_hyperparameters(self, n_inputs: int) -> np.ndarray:
+        """The bandwidths as an array, or an InputError naming the bad hyperparameter."""
+        h = np.asarray(self.bandwidths, dtype=float).ravel()
+        if h.size != n_inputs:
+            raise InputError(f"LWR bandwidths: {h.size} given, expected one per input ({n_inputs})")
+        if not np.all(h > 0):
+            raise InputError(f"LWR bandwidths {h.tolist()}: expected every bandwidth > 0 "
+                             "(inf leaves an input out)")
+        if not (np.isfinite(self.ridge) and self.ridge > 0):
+            raise InputError(f"LWR ridge = {self.ridge!r}: expected a value > 0")
+        if not (np.isfinite(self.cutoff) and self.cutoff > 0):
+            raise InputError(f"LWR cutoff = {self.cutoff!r}: expected a value > 0")
+        if any(not 0 <= j < n_inputs for j in self.periodic):
+            raise InputError(f"LWR periodic = {self.periodic!r}: expected input indices")
+        return h
+
+    def _embed(self, x: np.ndarray) -> np.ndarray:
+        """Bandwidth-scaled coordinates for the KD-tree, angles as (sin, cos) on their circle.
+
+        The chord between two angles is never longer than their wrapped difference, so a ball
+        in these coordinates contains the ball of the same radius in the wrapped metric.
+        """
+        periodic = np.zeros(x.shape[1], dtype=bool)
+        periodic[list(self.periodic)] = True
+        h = self.bandwidths_
+        used = np.isfinite(h)
+        columns = [x[:, ~periodic & used] / h[~periodic & used], np.zeros((len(x), 1))]
+        for j in np.flatnonzero(periodic & used):
+            columns += [np.sin(x[:, j:j + 1]) / h[j], np.cos(x[:, j:j + 1]) / h[j]]
+        return np.hstack(columns)
+
+    def fit(self, X, y) -> LocallyWeightedRegression:  # noqa: N803 (scikit-learn's names)
+        """Store the data (LWR is lazy: the local fits happen at query time)."""
+        X = np.asarray(X, dtype=float)
+        y = np.asarray(y, dtype=float).ravel()
+        if X.ndim != 2 or X.shape[0] != y.size or y.size == 0:
+            raise InputError(f"LWR fit: expected X (n, d) and y (n,) with n > 0, got "
+                             f"{X.shape} and {y.shape}")
+        self.bandwidths_ = self._check_hyperparameters(X.shape[1])
+        self.X_, self.y_ = X, y
+        self.n_features_in_ = X.shape[1]
+        self.tree_ = cKDTree(self._embed(X))
+        return self
+
+    def _neighbours(self, queries: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Padded neighbour indices (Q, K) within the cutoff and their validity mask."""
+        found = self.tree_.query_ball_point(self._embed(queries), self.cutoff, return_sorted=False)
+        if queries.shape[0] == 1:
+            found = [found[0]]
+        width = max(1, max(len(f) for f in found))
+        index = np.zeros((len(found), width), dtype=np.intp)
+        mask = np.zeros((len(found), width), dtype=bool)
+        for q, f in enumerate(found):
+            index[q, : len(f)] = f
+            mask[q, : len(f)] = True
+        return index, mask
+
+    def local_fit(self, X) -> LocalFit:  # noqa: N803
+        """The local linear fits at the queries: prediction, exact gradient and data support.
+
+        With z_i = (x_i - q) / h (angles wrapped), weights w_i = exp(-|z_i|^2 / 2), and the
+        local model y ~ b0 + b.z fitted with a ridge on b, the prediction is b0 and
+
+            d y / d q_j = (b_j + sum_i w_i r_i s_i z_ij) / h_j,
+
+        with r_i the local residual and s_i = [A^-1 e0] . [1, z_i] (A the regularised normal
+        matrix): the slope, plus the change of the fit as the weights move with the query.
+        """
+        queries = np.atleast_2d(np.asarray(X, dtype=float))
+        used = np.isfinite(self.bandwidths_)
+        h = self.bandwidths_[used]
+        index, mask = self._neighbours(queries)
+        diff = self.X_[index][..., used] - queries[:, None, used]
+        cols = [j for j, k in enumerate(np.flatnonzero(used)) if k in self.periodic]
+        if cols:
+            diff[..., cols] = wrapped(diff[..., cols])
+        z = diff / h
+        distance2 = np.einsum("qkd,qkd->qk", z, z)
+        mask &= distance2 <= self.cutoff**2
+        w = np.where(mask, np.exp(-0.5 * distance2), 0.0)
+        design = np.concatenate([np.ones(z.shape[:2] + (1,)), z], axis=2)
+        y = self.y_[index]
+        normal = np.einsum("qk,qki,qkj->qij", w, design, design)
+        # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
+        # (no weight) predicts 0 instead of failing.
+        regulariser = np.full(z.shape[2] + 1, self.ridge)
+        regulariser[0] = 1e-12
+        normal += np.diag(regulariser)
+        rhs = np.einsum("qk,qki,qk->qi", w, design, y)
+        beta = np.linalg.solve(normal, rhs[..., None])[..., 0]
+        residual = y - np.einsum("qki,qi->qk", design, beta)
+        e0 = np.zeros(z.shape[2] + 1)
+        e0[0] = 1.0
+        v = np.linalg.solve(normal, np.broadcast_to(e0, beta.shape)[..., None])[..., 0]
+        s = np.einsum("qki,qi->qk", design, v)
+        moving = np.einsum("qk,qkd->qd", w * residual * s, z)
+        gradient = np.zeros(queries.shape)
+        gradient[:, used] = (beta[:, 1:] + moving) / h
+        support = w.sum(axis=1)
+        support_gradient = np.zeros(queries.shape)
+        support_gradient[:, used] = np.einsum("qk,qkd->qd", w, z) / h
+        return LocalFit(value=beta[:, 0], gradient=gradient, support=support,
+                        support_gradient=support_gradient)
+
+    def predict(self, X) -> np.ndarray:  # noqa: N803
+        """The LWR prediction at each query."""
+        return self.local_fit(X).value
+
+
+@dataclass(frozen=True)
+class BandwidthSearch:
+    """How cross-validation searches the bandwidths (conf/model/nonparametric.yaml)."""
+
+    multipliers: tuple[float, ...]  # candidate bandwidths, in units of each input's spread
+    folds: int
+    sweeps: int
+
+
+def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
+    """Each input's standard deviation (angles: of their wrapped difference from the mean)."""
+    spread = X.std(axis=0)
+    for j in periodic:
+        mean = np.arctan2(np.sin(X[:, j]).mean(), np.cos(X[:, j]).mean())
+        spread[j] = wrapped(X[:, j] - mean).std()
+    return np.where(spread > 1e-9, spread, 1.0)
+
+
+def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], ridge: float,
+                    search: BandwidthSearch) -> tuple[np.ndarray, float]:
+    """Per-input bandwidths by cross-validation: (bandwidths, cross-validated RMSE).
+
+    scikit-learn's GridSearchCV scores candidates on contiguous folds (held-out stretches of a
+    trajectory, not random frames, whose neighbours in time would make every bandwidth look
+    good), one input at a time over `search.multipliers` times the input's spread, repeated
+    `search.sweeps` times, starting from the widest. Each input keeps the widest bandwidth whose
+    score is within one standard error of the best (the one-standard-error rule): along a few
+    trajectories the inputs change together and the best score alone picks relevances at
+    random. A multiplier `inf` leaves the input out: cross-validation then says whether it
+    matters at all (an input left in, however wide its kernel, keeps a local linear slope,
+    which along a few trajectories is spurious and which the planner would exploit).
+    """
+    spread = input_spread(X, periodic)
+    candidates = np.sort(np.asarray(search.multipliers, dtype=float))
+    current = np.full(X.shape[1], candidates[-1])
+    folds = KFold(n_splits=min(search.folds, len(y)))
+    score = np.nan
+    for _ in range(search.sweeps):
+        for j in range(X.shape[1]):
+            grid = []
+            for m in candidates:
+                trial = current.copy()
+                trial[j] = m
+                grid.append(tuple(trial * spread))
+            cv = GridSearchCV(LocallyWeightedRegression(periodic=periodic, ridge=ridge),
+                              {"bandwidths": grid}, scoring="neg_mean_squared_error", cv=folds,
+                              refit=False).fit(X, y)
+            chosen = widest_within_one_standard_error(cv.cv_results_, folds.get_n_splits())
+            current[j] = candidates[chosen]
+            score = float(np.sqrt(-cv.cv_results_["mean_test_score"][chosen]))
+    return current * spread, score
+
+
+def widest_within_one_standard_error(results: dict, n_folds: int) -> int:
+    """Index of the last (widest) candidate scoring within one standard error of the best."""
+    mean = np.asarray(results["mean_test_score"])
+    standard_error = np.asarray(results["std_test_score"]) / np.sqrt(n_folds)
+    best = int(np.argmax(mean))
+    return int(np.flatnonzero(mean >= mean[best] - standard_error[best])[-1])

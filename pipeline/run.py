@@ -18,11 +18,26 @@ from pipeline.job import run_job
 
 
 def _discard_if_empty(job_dir: Path) -> None:
-    """Remove a job folder holding only Hydra's own bookkeeping (a job refused before it ran)."""
+    """Remove a job folder holding only Hydra's own bookkeeping (a job refused before it ran).
+
+    Hydra also created the folders between the working directory's top output folder and the
+    job (`outputs/runs/`): those go too while they are empty, the top folder itself stays.
+    """
     import shutil
 
-    if job_dir.is_dir() and all(p.name in (".hydra", "run.log") for p in job_dir.iterdir()):
-        shutil.rmtree(job_dir, ignore_errors=True)
+    if not (job_dir.is_dir()
+            and all(p.name in (".hydra", "run.log") for p in job_dir.iterdir())):
+        return
+    shutil.rmtree(job_dir, ignore_errors=True)
+    try:
+        relative = job_dir.resolve().relative_to(Path.cwd().resolve())
+    except ValueError:
+        return
+    for parent in list(relative.parents)[:-2]:  # below the top folder (and ".")
+        try:
+            parent.rmdir()
+        except OSError:
+            break
 
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
@@ -52,12 +67,15 @@ def preflight(argv: list[str]) -> None:
 
     Hydra itself reports an unknown group option or key on several lines with exit status 1,
     after creating job folders; here it is one line naming the override, status 2, nothing
-    written. Overrides of Hydra's own settings (hydra.*, hydra/...) are left to Hydra.
+    written. A demonstration file an override names is checked for its format too (the checks
+    that need the rest of the config run in the job). Overrides of Hydra's own settings
+    (hydra.*, hydra/...) are left to Hydra.
     """
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
 
     from pipeline.config import compose
+    from pipeline.steps import check_user_recordings
     from pipeline.vocabulary import InputError
 
     given = [a for a in argv if "=" in a and not a.startswith("-")
@@ -72,7 +90,7 @@ def preflight(argv: list[str]) -> None:
                   else [override.get_value_element_as_str()])
         for value in values:
             try:
-                compose([f"{key}={value}"])
+                check_user_recordings(compose([f"{key}={value}"]))
             except InputError as error:
                 raise InputError(f"{error} (from override {override.input_line!r})") from None
 

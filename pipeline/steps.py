@@ -11,13 +11,14 @@ One code path serves the in-process trial loop (`pipeline.run`) and the DVC stag
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, Config
-from pipeline.vocabulary import LearnerState
+from pipeline.vocabulary import BalanceData, Demonstration, LearnerState
 
 DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
 
@@ -32,10 +33,19 @@ def trial_dir(job: Path, k: int) -> Path:
     return Path(job) / "trials" / str(k)
 
 
-def _resolve(path: str) -> Path:
+def user_path(path: str) -> Path:
     """A user path, relative to the project root when not absolute."""
     p = Path(path)
     return p if p.is_absolute() else PROJECT_ROOT / p
+
+
+def check_user_recordings(config: Config) -> None:
+    """Check the format of the user's recordings the config names (before any job starts)."""
+    from stages.ingest import read_recording
+
+    for source in (config.demo.path, config.demo.balance_path):
+        if source:
+            read_recording(user_path(source))
 
 
 def _write_recording(path: Path, recording) -> None:
@@ -45,12 +55,14 @@ def _write_recording(path: Path, recording) -> None:
     io.write_text(path, "\n".join(lines) + "\n")
 
 
-def _copy_user_file(source: str, target: Path) -> None:
-    """Check a user's recording (errors name the user's file), then copy it into the job."""
-    from stages.ingest import read_recording
+def _copy_user_file(config: Config, source: str, target: Path,
+                    check: Callable[[Config, Path], object]) -> None:
+    """Check a user's recording with ingestion's own checks, then copy it into the job.
 
-    path = _resolve(source)
-    read_recording(path)
+    Checked where the user put it, so every error names the user's file, not the job's copy.
+    """
+    path = user_path(source)
+    check(config, path)
     io.write_bytes(target, path.read_bytes())
 
 
@@ -62,9 +74,9 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     swing_path = Path(job) / "demo" / "demonstration.csv"
     balance_path = Path(job) / "demo" / "balancing.csv"
     if d.path:
-        _copy_user_file(d.path, swing_path)
+        _copy_user_file(config, d.path, swing_path, ingest_swing_up)
     if d.balance_path:
-        _copy_user_file(d.balance_path, balance_path)
+        _copy_user_file(config, d.balance_path, balance_path, ingest_balance)
     if not d.path:
         rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
                                    human.balance_after_s, human.angle_noise_rad,
@@ -79,14 +91,27 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     return swing_path, balance_path
 
 
+def ingest_swing_up(config: Config, path: Path) -> Demonstration:
+    """The demonstration at `path` ingested with the config's capture region and smoothing."""
+    from stages.ingest import ingest_demonstration
+
+    return ingest_demonstration(path, config.capture.angle_rad, config.capture.velocity_rad_s,
+                                config.smoothing.swing)
+
+
+def ingest_balance(config: Config, path: Path) -> BalanceData:
+    """The balancing data at `path` ingested with the config's smoothing."""
+    from stages.ingest import ingest_balancing
+
+    return ingest_balancing(path, config.smoothing.balance)
+
+
 def ingest(config: Config, job: Path, swing_path: Path, balance_path: Path) -> None:
     """Stage `ingest` on files: the demonstration, the balancing data, the initial state."""
     from stages.fit import ROW_COLUMNS
-    from stages.ingest import ingest_balancing, ingest_demonstration
 
-    demo = ingest_demonstration(swing_path, config.capture.angle_rad,
-                                config.capture.velocity_rad_s, config.smoothing.swing)
-    balancing = ingest_balancing(balance_path, config.smoothing.balance)
+    demo = ingest_swing_up(config, swing_path)
+    balancing = ingest_balance(config, balance_path)
     job = Path(job)
     io.save_demonstration(job / "ingest" / "demonstration.npz", demo)
     io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bad_demos import MENTIONS, SWING_UP_CASES, malformed_swing_ups
 
 from pipeline.task import in_capture_region
 from pipeline.vocabulary import FRAME_DT, InputError
@@ -53,55 +54,11 @@ def test_synthetic_demo_velocities_are_close_to_the_truth(demo, one_pump_solutio
 # --- malformed files: each an InputError naming the file, on one line ---------------------
 
 
-def _rows(t, theta, x):
-    return ["t,theta,x"] + [f"{a:.6f},{b:.6f},{c:.6f}" for a, b, c in zip(t, theta, x,
-                                                                        strict=True)]
-
-
-def _text(lines) -> bytes:
-    return ("\n".join(lines) + "\n").encode()
-
-
-def _malformed(rec) -> dict[str, bytes]:
-    t, theta, x = rec.t, rec.theta, rec.x
-    good = _rows(t, theta, x)
-    nan = list(good)
-    nan[40] = f"{t[39]:.6f},nan,{x[39]:.6f}"
-    back = t.copy()
-    back[50], back[51] = back[51], back[50]
-    jitter = t.copy()
-    jitter[60:] += 0.3 * FRAME_DT
-    hanging_t = np.arange(180) * FRAME_DT
-    return {
-        "empty": b"",
-        "binary": b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe\x00\x01",
-        "missing_column": _text(["t,theta"] + [f"{a:.6f},{b:.6f}" for a, b in zip(t, theta,
-                                                                                 strict=True)]),
-        "nan": _text(nan),
-        "non_increasing_time": _text(_rows(back, theta, x)),
-        "irregular_time": _text(_rows(jitter, theta, x)),
-        "100_hz": _text(_rows(np.arange(t.size) * 0.01, theta, x)),
-        "degrees": _text(_rows(t, np.degrees(theta), x)),
-        "too_short": _text(good[:21]),
-        "never_upright": _text(_rows(hanging_t, -np.pi + 0.3 * np.sin(4.0 * hanging_t),
-                                     0.05 * np.sin(4.0 * hanging_t))),
-    }
-
-
-MALFORMED = ["empty", "binary", "missing_column", "nan", "non_increasing_time",
-             "irregular_time", "100_hz", "degrees", "too_short", "never_upright"]
-# A word of the problem each message must mention (case-insensitive).
-MENTIONS = {
-    "empty": "empty", "binary": "binary", "missing_column": "missing column x", "nan": "nan",
-    "non_increasing_time": "increasing", "irregular_time": "irregular", "100_hz": "60 hz",
-    "degrees": "degrees", "too_short": "samples", "never_upright": "capture region",
-}
-
-
-@pytest.mark.parametrize("case", MALFORMED)
+@pytest.mark.parametrize("case", SWING_UP_CASES)
 def test_malformed_file_raises_one_line_input_error(case, tmp_path, clean_recording):
     path = tmp_path / f"{case}.csv"
-    path.write_bytes(_malformed(clean_recording)[case])
+    rec = clean_recording
+    path.write_bytes(malformed_swing_ups(rec.t, rec.theta, rec.x)[case])
     with pytest.raises(InputError) as caught:
         ingest_demonstration(path, CAPTURE_ANGLE, CAPTURE_VELOCITY)
     message = str(caught.value)

@@ -24,7 +24,7 @@ def read_recording(path: Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray
     """Read and check a `t,theta,x` CSV; raise InputError naming the file and the problem."""
     path = Path(path)
     try:
-        text = path.read_bytes().decode("utf-8")
+        text = path.read_bytes().decode("utf-8-sig")  # a spreadsheet's byte-order mark is fine
     except OSError as error:
         raise InputError(f"{path}: cannot read ({error.strerror})") from None
     except UnicodeDecodeError:
@@ -35,6 +35,8 @@ def read_recording(path: Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray
     if not lines:
         raise InputError(f"{path}: empty file, expected a header t,theta,x and 60 Hz samples")
     header = [name.strip() for name in lines[0].split(",")]
+    if _numbers(header):
+        raise InputError(f"{path}: no header line, expected the first line to be t,theta,x")
     missing = [name for name in COLUMNS if name not in header]
     if missing:
         raise InputError(
@@ -77,6 +79,16 @@ def read_recording(path: Path | str) -> tuple[np.ndarray, np.ndarray, np.ndarray
     if np.max(np.abs(x)) > 5.0:
         raise InputError(f"{path}: x reaches {np.max(np.abs(x)):.1f}, expected metres")
     return t - t[0], theta, x
+
+
+def _numbers(cells: list[str]) -> bool:
+    """Whether every cell of a CSV line parses as a number."""
+    try:
+        for cell in cells:
+            float(cell)
+    except ValueError:
+        return False
+    return True
 
 
 def smooth(
@@ -141,8 +153,8 @@ def ingest_balancing(path: Path | str, lam: float | None) -> BalanceData:
     t, theta, x = read_recording(path)
     if np.max(np.abs(theta)) > 1.0:
         raise InputError(
-            f"{path}: theta reaches {np.max(np.abs(theta)):.2f} rad, expected balancing "
-            "data near upright (|theta| < 1)"
+            f"{path}: theta reaches {np.max(np.abs(theta)):.2f}, expected balancing data in "
+            "radians near upright (|theta| < 1; degrees?)"
         )
     states, accel = smooth(t, theta, x, lam=lam)
     return BalanceData(source=str(path), states=states, accel=accel)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,18 @@ def _non_negative(name: str, value: float) -> None:
     """Reject a value that must be zero or positive."""
     if not value >= 0:
         raise InputError(f"config {name} = {value!r}: expected a value >= 0")
+
+
+def _finite(name: str, value: Any) -> None:
+    """Reject NaN or an infinite number anywhere in a (nested) config value."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _finite(f"{name}.{key}" if name else str(key), item)
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            _finite(f"{name}[{index}]", item)
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise InputError(f"config {name} = {value!r}: expected a finite number")
 
 
 def _one_of(name: str, value: str, options: tuple[str, ...]) -> None:
@@ -296,6 +309,10 @@ class Config:
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     success: SuccessConfig = field(default_factory=SuccessConfig)
 
+    def __post_init__(self) -> None:
+        if self.seed < 0:
+            raise InputError(f"config seed = {self.seed!r}: expected an integer >= 0")
+
     def as_dict(self) -> dict[str, Any]:
         """The config as plain nested dicts (what summary.json and MLflow params carry)."""
         return asdict(self)
@@ -335,6 +352,7 @@ def validate(raw: Any) -> Config:
         message = str(error).splitlines()[0]
         raise InputError(f"config {key}: {message}") from None
     assert isinstance(config, Config)
+    _finite("", config.as_dict())
     return config
 
 

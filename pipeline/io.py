@@ -10,6 +10,8 @@ import dataclasses
 import json
 import os
 import tempfile
+import zipfile
+import zlib
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -80,13 +82,34 @@ def write_npz(path: Path, **arrays: Any) -> None:
     atomic_write(path, lambda f: np.savez(f, **{k: np.asarray(v) for k, v in arrays.items()}))
 
 
-def read_npz(path: Path) -> dict[str, np.ndarray]:
-    """Read an `.npz` without pickle."""
+# What numpy raises for a file that is not an intact archive of plain arrays.
+_NPZ_ERRORS = (OSError, ValueError, EOFError, zipfile.BadZipFile, zlib.error)
+
+
+class NpzArrays(dict):
+    """The arrays of one `.npz` by name; a missing name is an InputError naming the file."""
+
+    def __init__(self, path: Path, arrays: dict[str, np.ndarray]) -> None:
+        """Arrays read from `path`."""
+        super().__init__(arrays)
+        self.path = path
+
+    def __missing__(self, key: str) -> np.ndarray:
+        raise InputError(f"{self.path}: no array {key!r}, expected one in this .npz")
+
+
+def read_npz(path: Path) -> NpzArrays:
+    """Read an `.npz` without pickle: anything but an intact archive of arrays is an InputError."""
     try:
-        with np.load(path, allow_pickle=False) as data:
-            return {k: data[k] for k in data.files}
-    except (OSError, ValueError) as error:
-        raise InputError(f"{path}: not a readable .npz of arrays ({error})") from None
+        data = np.load(path, allow_pickle=False)
+        if isinstance(data, np.lib.npyio.NpzFile):
+            with data:
+                return NpzArrays(Path(path), {k: data[k] for k in data.files})
+    except _NPZ_ERRORS as error:
+        reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise InputError(f"{path}: not a readable .npz of arrays without pickle ({reason})"
+                         ) from None
+    raise InputError(f"{path}: a single .npy array, expected an .npz archive of arrays")
 
 
 def _jsonable(value: Any) -> Any:

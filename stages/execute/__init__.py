@@ -3,7 +3,9 @@
 The hand follows commanded accelerations open loop (the demonstrated hand motion for
 imitation, the plan afterwards) through an imperfect servo; vision sees (theta, x) at 60 Hz
 with noise and delay; a Kalman filter predicts the present state; when the *estimated* state
-enters the capture region the LQR balance policy (Eq. 5) takes over.
+enters the capture region the LQR balance policy (Eq. 5) takes over. Every command (open loop,
+balance or parking) passes the hand's safety envelope: within its acceleration limit, and never
+more than it can still brake to a stop inside its workspace (`braking_envelope`).
 """
 
 from __future__ import annotations
@@ -30,6 +32,33 @@ class ExecutionSettings:
     capture_angle: float
     capture_velocity: float
     balance_s: float
+
+
+def braking_envelope(position: float, velocity: float, limit: float, accel_limit: float,
+                     h: float = FRAME_DT) -> tuple[float, float]:
+    """The accelerations for the next frame after which the hand can still stop within ±limit.
+
+    A constant acceleration u over a frame, then braking at `accel_limit`, takes the hand
+    reference furthest out either at its stopping point p1 + v1^2 / (2 accel_limit) (still moving
+    out at the frame's end, velocity v1) or at the frame's own turning point; both grow with u.
+    The bounds keep that furthest point within ±limit and u within ±accel_limit. A reference
+    that can stop keeps a non-empty range (braking at the limit leaves the stopping point
+    where it was), so whatever is commanded, the hand is never sent beyond its workspace.
+    """
+    a = accel_limit
+
+    def highest(p: float, v: float) -> float:
+        # Largest u keeping the furthest point of the motion towards +limit at or below it.
+        coast = p + 0.5 * h * v - limit  # where the frame ends if it ends at rest, minus limit
+        if coast <= 0.0:  # still moving out after the frame: its stopping point is the bound
+            v1 = 0.5 * (np.sqrt((a * h) ** 2 - 8.0 * a * coast) - a * h)
+            return float((v1 - v) / h)
+        # It must turn within this frame (v > 0): its turning point p + v^2 / (2 |u|) bounds it.
+        return float(-v * v / (2.0 * max(limit - p, 1e-12)))
+
+    upper = highest(position, velocity)
+    lower = -highest(-position, -velocity)
+    return float(np.clip(lower, -a, a)), float(np.clip(upper, -a, a))
 
 
 class HandServo:
@@ -125,7 +154,9 @@ def execute(
             u = open_loop[k]
         else:
             u = -PARK_BANDWIDTH**2 * servo.position - 2 * PARK_BANDWIDTH * servo.velocity
-        u = float(np.clip(u, -accel_limit, accel_limit))
+        lowest, highest = braking_envelope(servo.position, servo.velocity, world.workspace,
+                                           accel_limit)
+        u = min(max(float(u), lowest), highest)
         commands.values[k] = u
         velocity_before = world.hand_velocity()
         servo.frame(u, history)

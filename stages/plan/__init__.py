@@ -197,7 +197,8 @@ def plan_swing_up(
 
     knots, cost, iterations = optimise_knots(residuals_and_jacobian, seed,
                                              settings.accel_limit, settings.max_iterations)
-    accel = basis @ knots
+    # The knots are bounded, the cubic spline between them can overshoot: never plan beyond it.
+    accel = np.clip(basis @ knots, -settings.accel_limit, settings.accel_limit)
     states, _ = rollout(predict, start, accel)
     return Plan(
         kind="planned", accel=accel, states=states, target=target, knots=knots, cost=cost,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,24 @@ def _non_negative(name: str, value: float) -> None:
     """Reject a value that must be zero or positive."""
     if not value >= 0:
         raise InputError(f"config {name} = {value!r}: expected a value >= 0")
+
+
+# Fields where +inf means something: an LWR input left out of the model.
+INFINITY_ALLOWED = ("model.lwr.bandwidths", "model.lwr.search.multipliers")
+
+
+def _finite(name: str, value: Any) -> None:
+    """Reject NaN or an infinite number anywhere in a (nested) config value (see above)."""
+    if isinstance(value, float) and value == math.inf and name.startswith(INFINITY_ALLOWED):
+        return
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _finite(f"{name}.{key}" if name else str(key), item)
+    elif isinstance(value, list):
+        for index, item in enumerate(value):
+            _finite(f"{name}[{index}]", item)
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise InputError(f"config {name} = {value!r}: expected a finite number")
 
 
 def _one_of(name: str, value: str, options: tuple[str, ...]) -> None:
@@ -350,6 +369,10 @@ class Config:
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     success: SuccessConfig = field(default_factory=SuccessConfig)
 
+    def __post_init__(self) -> None:
+        if self.seed < 0:
+            raise InputError(f"config seed = {self.seed!r}: expected an integer >= 0")
+
     def as_dict(self) -> dict[str, Any]:
         """The config as plain nested dicts (what summary.json and MLflow params carry)."""
         return asdict(self)
@@ -379,8 +402,11 @@ def validate(raw: Any) -> Config:
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
-    container = raw if isinstance(raw, dict) else OmegaConf.to_container(raw, resolve=True)
-    container = {k: v for k, v in container.items() if k != "hydra"}
+    if not isinstance(raw, dict):
+        # Drop the hydra node before resolving: outside a job, ${hydra.job.num} has no value.
+        raw = OmegaConf.masked_copy(raw, [k for k in raw if k != "hydra"])
+        raw = OmegaConf.to_container(raw, resolve=True)
+    container = {k: v for k, v in raw.items() if k != "hydra"}
     try:
         merged = OmegaConf.merge(OmegaConf.structured(Config), container)
         config = OmegaConf.to_object(merged)
@@ -389,6 +415,7 @@ def validate(raw: Any) -> Config:
         message = str(error).splitlines()[0]
         raise InputError(f"config {key}: {message}") from None
     assert isinstance(config, Config)
+    _finite("", config.as_dict())
     return config
 
 

@@ -56,7 +56,7 @@ def test_gradients_are_the_exact_derivatives_of_the_prediction(data):
 
 def test_angles_wrap_all_the_way_round(data):
     x, y = data
-    model = LocallyWeightedRegression(bandwidths=(0.3, 0.3), periodic=(0,)).fit(x, y)
+    model = LocallyWeightedRegression(bandwidths=(0.3, 0.15), periodic=(0,)).fit(x, y)
     queries = np.column_stack([np.full(5, 3.0), np.linspace(-1, 1, 5)])
     turned = queries + np.array([2 * np.pi, 0.0])
     np.testing.assert_allclose(model.predict(turned), model.predict(queries), atol=1e-9)

@@ -4,8 +4,9 @@ Every query gets its own local *linear* model, fitted by weighted least squares 
 data with Gaussian weights in a per-input metric (one bandwidth per input) and a ridge term on
 the slopes, so that a query with few or collinear neighbours never needs a singular solve. The
 prediction's exact derivatives with respect to the query (the weights move with it) are what
-the planner's gradients need. Angles (`periodic` inputs) enter by their wrapped difference from
-the query, so a pendulum that goes all the way round meets its own data again.
+the planner's gradients need. Angles (`periodic` inputs) are compared by their wrapped difference
+and enter the local model as (sin, cos), so a pendulum that goes all the way round meets its own
+data again.
 
 The estimator follows the scikit-learn API (fit/predict, get_params/set_params), so that
 scikit-learn's model selection tunes its bandwidths (`tune_bandwidths`).
@@ -119,43 +120,59 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         """The local linear fits at the queries: prediction, exact gradient and data support.
 
         With z_i = (x_i - q) / h (angles wrapped), weights w_i = exp(-|z_i|^2 / 2), and the
-        local model y ~ b0 + b.z fitted with a ridge on b, the prediction is b0 and
+        local model y ~ b0 + b.f_i, f_i = (phi(x_i) - phi(q)) / h, fitted with a ridge on b,
+        the prediction is b0 and
 
-            d y / d q_j = (b_j + sum_i w_i r_i s_i z_ij) / h_j,
+            d y / d q_j = b . d phi / d q_j / h_j + sum_i w_i r_i s_i z_ij / h_j,
 
-        with r_i the local residual and s_i = [A^-1 e0] . [1, z_i] (A the regularised normal
+        with r_i the local residual and s_i = [A^-1 e0] . [1, f_i] (A the regularised normal
         matrix): the slope, plus the change of the fit as the weights move with the query.
+        phi is the identity, except that an angle enters as (sin, cos): its local model then
+        extrapolates along the circle (gravity's sin(theta) is linear in it) instead of along
+        a straight line in theta, which beyond the data overstates how gravity grows.
         """
         queries = np.atleast_2d(np.asarray(X, dtype=float))
-        used = np.isfinite(self.bandwidths_)
+        used = np.flatnonzero(np.isfinite(self.bandwidths_))
         h = self.bandwidths_[used]
+        angular = np.isin(used, self.periodic)
         index, mask = self._neighbours(queries)
-        diff = self.X_[index][..., used] - queries[:, None, used]
-        cols = [j for j, k in enumerate(np.flatnonzero(used)) if k in self.periodic]
-        if cols:
-            diff[..., cols] = wrapped(diff[..., cols])
+        stored = self.X_[index][..., used]
+        at = queries[:, None, used]
+        diff = stored - at
+        diff[..., angular] = wrapped(diff[..., angular])
         z = diff / h
         distance2 = np.einsum("qkd,qkd->qk", z, z)
         mask &= distance2 <= self.cutoff**2
         w = np.where(mask, np.exp(-0.5 * distance2), 0.0)
-        design = np.concatenate([np.ones(z.shape[:2] + (1,)), z], axis=2)
+        a_h = h[angular]
+        features = [np.ones(z.shape[:2] + (1,)), z[..., ~angular],
+                    (np.sin(stored[..., angular]) - np.sin(at[..., angular])) / a_h,
+                    (np.cos(stored[..., angular]) - np.cos(at[..., angular])) / a_h]
+        design = np.concatenate(features, axis=2)
         y = self.y_[index]
         normal = np.einsum("qk,qki,qkj->qij", w, design, design)
         # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
         # (no weight) predicts 0 instead of failing.
-        regulariser = np.full(z.shape[2] + 1, self.ridge)
+        regulariser = np.full(design.shape[2], self.ridge)
         regulariser[0] = 1e-12
         normal += np.diag(regulariser)
         rhs = np.einsum("qk,qki,qk->qi", w, design, y)
         beta = np.linalg.solve(normal, rhs[..., None])[..., 0]
         residual = y - np.einsum("qki,qi->qk", design, beta)
-        e0 = np.zeros(z.shape[2] + 1)
+        e0 = np.zeros(design.shape[2])
         e0[0] = 1.0
         v = np.linalg.solve(normal, np.broadcast_to(e0, beta.shape)[..., None])[..., 0]
         s = np.einsum("qki,qi->qk", design, v)
-        moving = np.einsum("qk,qkd->qd", w * residual * s, z)
+        moving = np.einsum("qk,qkd->qd", w * residual * s, z) / h
+        n_linear, n_angular = int((~angular).sum()), int(angular.sum())
+        slope = np.empty((len(queries), used.size))
+        slope[:, ~angular] = beta[:, 1:1 + n_linear] / h[~angular]
+        b_sin = beta[:, 1 + n_linear:1 + n_linear + n_angular]
+        b_cos = beta[:, 1 + n_linear + n_angular:]
+        q_angle = queries[:, used[angular]]
+        slope[:, angular] = (b_sin * np.cos(q_angle) - b_cos * np.sin(q_angle)) / a_h
         gradient = np.zeros(queries.shape)
-        gradient[:, used] = (beta[:, 1:] + moving) / h
+        gradient[:, used] = slope + moving
         support = w.sum(axis=1)
         support_gradient = np.zeros(queries.shape)
         support_gradient[:, used] = np.einsum("qk,qkd->qd", w, z) / h

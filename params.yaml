@@ -74,6 +74,7 @@ tracking:
   uri: null
   experiment: swingup
   rerun: true
+  skip_finished: true
 trials:
   max: 8
 capture:

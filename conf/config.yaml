@@ -47,6 +47,9 @@ success:
 hydra:
   job:
     chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [tracking.uri]  # a URI's slashes would nest the sweep's job folders
   run:
     dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

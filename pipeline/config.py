@@ -223,6 +223,12 @@ class TrackingConfig:
     uri: str | None = None
     experiment: str = "swingup"
     rerun: bool = True
+    skip_finished: bool = True
+
+    def __post_init__(self) -> None:
+        if self.uri is not None and "://" not in self.uri:
+            raise InputError(f"config tracking.uri = {self.uri!r}: expected a URI such as "
+                             "http://127.0.0.1:5000 or sqlite:///path/to/mlflow.db")
 
 
 @dataclass

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pipeline.errors import exit_on_input_error
+from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.vocabulary import InputError
 
 UNROLLED_TRIALS = 8  # trial stages in dvc.yaml; trials.max may not exceed it
@@ -32,8 +32,10 @@ def _config():
 
 
 @exit_on_input_error
+@exit_on_interrupt
+@interruptible()
 def main(argv: list[str] | None = None) -> None:
-    """Run one DVC stage."""
+    """Run one DVC stage; SIGINT/SIGTERM stop it with one line, its MLflow runs KILLED."""
     parser = argparse.ArgumentParser(prog="python -m pipeline.dvc_stages")
     parser.add_argument("stage", choices=("params", "demonstrate", "ingest", *TRIAL_STAGES,
                                           "report"))

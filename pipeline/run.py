@@ -13,7 +13,7 @@ import hydra
 from omegaconf import DictConfig
 
 from pipeline.config import validate
-from pipeline.errors import exit_on_input_error
+from pipeline.errors import Interrupted, exit_on_input_error, exit_on_interrupt
 from pipeline.job import run_job
 
 
@@ -27,8 +27,13 @@ def _discard_if_empty(job_dir: Path) -> None:
 
 @hydra.main(config_path="../conf", config_name="config", version_base="1.3")
 @exit_on_input_error
+@exit_on_interrupt
 def main(cfg: DictConfig) -> float:
-    """Validate the composed config, run the job into Hydra's job directory, print the result."""
+    """Validate the composed config, run the job into Hydra's job directory, print the result.
+
+    A job refused (bad input, unreachable server), interrupted or skipped as already finished
+    leaves no job folder.
+    """
     from hydra.core.hydra_config import HydraConfig
 
     from pipeline.vocabulary import InputError
@@ -40,6 +45,13 @@ def main(cfg: DictConfig) -> float:
     except InputError:
         _discard_if_empty(job_dir)
         raise
+    except Interrupted as stop:
+        _discard_if_empty(job_dir)
+        stop.context = f"job stopped, its unfinished outputs removed ({job_dir})"
+        raise
+    if summary is None:
+        _discard_if_empty(job_dir)
+        return 0.0
     trials = summary["trials_to_success"]
     print(f"{config.job_name()}: {'success on trial ' + str(trials) if trials else 'no success'}"
           f" ({len(summary['trials'])} trials) -> {job_dir / 'summary.json'}")

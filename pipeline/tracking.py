@@ -4,7 +4,12 @@ MLflow: one parent run per job (tags for the user's choices, the flattened confi
 the job's verdict and per-trial learning curves as metrics, summary and learning figure as
 artifacts) and one nested run per trial (its summary numbers as metrics, its files as
 artifacts). The store is SQLite under the project's `outputs/` unless the config names a server;
-`ensure_store` creates it once before parallel workers start (racing schema migrations fail).
+`ensure_store` creates it once before parallel workers start (racing schema migrations fail)
+and, for a server, first checks its `/health` with a short timeout, so an unreachable server
+fails in seconds instead of after MLflow's retries (MLFLOW_HTTP_REQUEST_MAX_RETRIES, 7 with
+exponential backoff). Parent runs carry the config digest; `finished_run` finds an earlier
+FINISHED one so a re-run sweep skips it. A run interrupted by an exception ends FAILED, by
+SIGINT/SIGTERM (`pipeline.errors.Interrupted`) KILLED, never RUNNING.
 
 Rerun: `write_recordings` animates hand and pendulum in 3D and plots demonstrated, planned and
 actual theta and x on the `sim_time` timeline, one `.rrd` per job plus one per trial.
@@ -14,25 +19,35 @@ actual theta and x on the `sim_time` timeline, one `.rrd` per job plus one per t
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
+import urllib.error
+import urllib.request
 import uuid
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from pipeline import io
 from pipeline.config import job_name
-from pipeline.vocabulary import FRAME_DT, THETA, X
+from pipeline.errors import signals_deferred
+from pipeline.vocabulary import FRAME_DT, THETA, InputError, X
+
+if TYPE_CHECKING:
+    from mlflow import MlflowClient
+    from mlflow.entities import Run
 
 MAX_PARAM_VALUE = 500  # MLflow's historical param value limit (3.x allows 6000); stay portable
 PARAMS_PER_BATCH = 100
 METRICS_PER_BATCH = 1000
 TIMELINE = "sim_time"
+HEALTH_TIMEOUT_S = 5.0  # a live server answers /health in milliseconds
+DIGEST_TAG = "config_digest"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -66,11 +81,35 @@ def _artifact_location(uri: str, experiment: str, artifact_root: str | None) -> 
     return (Path(artifact_root).resolve() / experiment).as_uri()
 
 
+def is_server(uri: str) -> bool:
+    """Whether the tracking URI names an MLflow server (http or https)."""
+    return uri.startswith(("http://", "https://"))
+
+
+def check_server(uri: str, timeout_s: float = HEALTH_TIMEOUT_S) -> None:
+    """Raise a one-line InputError unless the MLflow server at `uri` answers /health with OK."""
+    if not is_server(uri):
+        return
+    url = f"{uri.rstrip('/')}/health"
+    expected = "expected a running `mlflow server` (or tracking=sqlite)"
+    try:
+        with urllib.request.urlopen(url, timeout=timeout_s) as response:
+            body = response.read(64).decode(errors="replace").strip()
+    except (urllib.error.URLError, OSError, ValueError) as error:
+        reason = getattr(error, "reason", None) or error
+        raise InputError(f"config tracking.uri = {uri!r}: no answer from {url} ({reason}); "
+                         f"{expected}") from None
+    if body != "OK":
+        raise InputError(f"config tracking.uri = {uri!r}: {url} answered {body[:40]!r}, not "
+                         f"'OK'; {expected}")
+
+
 def ensure_store(uri: str, experiment: str, artifact_root: str | None) -> str:
-    """Create the store and experiment if missing (idempotent); return the experiment id."""
+    """Check a server or create a SQLite store, create the experiment if missing; return its id."""
     from mlflow import MlflowClient
     from mlflow.exceptions import MlflowException
 
+    check_server(uri)
     db = _sqlite_path(uri)
     if db is not None:
         db.resolve().parent.mkdir(parents=True, exist_ok=True)
@@ -88,6 +127,32 @@ def ensure_store(uri: str, experiment: str, artifact_root: str | None) -> str:
         if found is None:
             raise
         return found.experiment_id
+
+
+def finished_run(uri: str, experiment: str, digest: str) -> Run | None:
+    """The newest FINISHED parent run of `experiment` tagged with `digest`, or None."""
+    from mlflow import MlflowClient
+
+    client = MlflowClient(tracking_uri=uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None or found.lifecycle_stage != "active":
+        return None
+    runs = client.search_runs(
+        [found.experiment_id],
+        f"tags.{DIGEST_TAG} = '{digest}' and attributes.status = 'FINISHED'",
+        order_by=["attributes.start_time DESC"], max_results=10)
+    return next((r for r in runs if "mlflow.parentRunId" not in r.data.tags), None)
+
+
+def run_location(run: Run, uri: str) -> str:
+    """Where a run is, in one phrase: its page on a server, else its id, store and job folder."""
+    info = run.info
+    if is_server(uri):
+        where = f"{uri.rstrip('/')}/#/experiments/{info.experiment_id}/runs/{info.run_id}"
+    else:
+        where = f"run {info.run_id} in {uri}"
+    folder = run.data.tags.get("job_dir")
+    return where + (f", job folder {folder}" if folder else "")
 
 
 def _param_value(value: Any) -> str:
@@ -141,12 +206,39 @@ def _trial_metrics(trial: dict) -> list[tuple[str, float, int]]:
     return [(k, v, 0) for k, v in values if v is not None]
 
 
-def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None) -> str:
-    """Log a job as one MLflow parent run with a nested run per trial; return the parent id."""
+@contextlib.contextmanager
+def _run(client: MlflowClient, **start: Any) -> Iterator[Any]:
+    """mlflow.start_run(**start) as a block whose run ends KILLED on SIGINT/SIGTERM, never RUNNING.
+
+    Signals are held while the run is created and while it is marked KILLED, so a run never
+    escapes both (other errors end it FAILED, as mlflow's own block does).
+    """
+    import mlflow
+
+    active = None
+    try:
+        with signals_deferred():
+            active = mlflow.start_run(**start)
+        with active as run:
+            yield run
+    except KeyboardInterrupt:  # pipeline.errors.Interrupted included
+        if active is not None:
+            with signals_deferred():
+                client.set_terminated(active.info.run_id, "KILLED")
+        raise
+
+
+def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,
+            job_dir: Path | None = None) -> str:
+    """Log a job as one MLflow parent run with a nested run per trial; return the parent id.
+
+    `job` holds the files to log; `job_dir` (default `job`) is where they end up, as a tag.
+    """
     import mlflow
     from mlflow import MlflowClient
 
     job = Path(job)
+    os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")  # 2 lines per run
     mlflow.set_tracking_uri(uri)
     client = MlflowClient(tracking_uri=uri)
     found = client.get_experiment_by_name(experiment)
@@ -158,8 +250,9 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
     tags = {
         "model": config["model"]["kind"], "demo": config["demo"]["name"],
         "adjust": config["adjust"]["strategy"], "robot": config["robot"]["name"],
-        "seed": str(config["seed"]), "config_digest": summary["config_digest"],
+        "seed": str(config["seed"]), DIGEST_TAG: summary["config_digest"],
         "success": str(bool(summary["success"])).lower(),
+        "job_dir": str(Path(job_dir or job).resolve()),
     }
     metrics = [("success", float(bool(summary["success"])), 0), ("trials_run", len(trials), 0)]
     if summary.get("trials_to_success") is not None:
@@ -169,8 +262,8 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         metrics += [(k, v, trial["trial"]) for k, v, _ in _trial_metrics(trial)
                     if not isinstance(trial[k], bool)]
 
-    with mlflow.start_run(experiment_id=experiment_id, run_name=job_name(config),
-                          tags=tags) as parent:
+    with _run(client, experiment_id=experiment_id, run_name=job_name(config),
+              tags=tags) as parent:
         parent_id = parent.info.run_id
         _log_batch(client, parent_id, params, metrics)
         for trial in trials:
@@ -178,8 +271,8 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
             folder = job / "trials" / str(k)
             child_tags = {"outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
                           "trial": str(k)}
-            with mlflow.start_run(experiment_id=experiment_id, run_name=f"trial {k}",
-                                  nested=True, tags=child_tags) as child:
+            with _run(client, experiment_id=experiment_id, run_name=f"trial {k}",
+                      nested=True, tags=child_tags) as child:
                 child_id = child.info.run_id
                 child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}
                 _log_batch(client, child_id, child_params, _trial_metrics(trial))
@@ -341,4 +434,5 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
     return path
 
 
-__all__ = ["default_store", "ensure_store", "log_job", "write_recordings"]
+__all__ = ["check_server", "default_store", "ensure_store", "finished_run", "log_job",
+           "run_location", "write_recordings"]

@@ -28,7 +28,7 @@ def test_params_yaml_is_the_composed_conf():
 def test_hydra_initialize_composes_every_group_option():
     """Tests compose configs the lightning-hydra-template way; each shipped option validates."""
     with initialize_config_dir(CONF, version_base="1.3"):
-        for override in ("adjust=none", "adjust=delta_theta", "tracking=off",
+        for override in ("adjust=none", "adjust=delta_theta", "tracking=off", "tracking=server",
                          "model=parametric", "demo=one_pump", "robot=default"):
             config = validate(hydra_compose("config", overrides=[override]))
             assert config.trials.max == 8

@@ -3,3 +3,4 @@ enabled: false
 uri: null
 experiment: swingup
 rerun: false
+skip_finished: true  # unused: nothing is tracked

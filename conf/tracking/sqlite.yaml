@@ -4,3 +4,4 @@ enabled: true
 uri: null
 experiment: swingup
 rerun: true
+skip_finished: true  # skip a job whose config (digest tag) already FINISHED in the experiment

@@ -1,0 +1,8 @@
+# Log to a running MLflow tracking server (see the README, "Tracking server"), e.g.
+# `tracking=server tracking.uri=http://127.0.0.1:5000`. The job checks the server's /health
+# before any trial runs and stops with one line (exit status 2) if it does not answer.
+enabled: true
+uri: http://127.0.0.1:5000  # `mlflow server --host 127.0.0.1` listens here by default
+experiment: swingup
+rerun: true
+skip_finished: true  # skip a job whose config (digest tag) already FINISHED in the experiment

@@ -1,0 +1,433 @@
+"""Tracking reliability on real components: a real `mlflow server`, real SQLite stores, real
+subprocesses of the Hydra app and the DVC report stage, real signals.
+
+- A job logs to a real server and its runs read back; an unreachable server stops the job in
+  seconds with one line, exit status 2, before any trial runs.
+- SIGINT/SIGTERM mid-trial leave no run and no files; while logging, the runs end KILLED.
+- A re-run skips jobs whose config already FINISHED (digest tag) and runs the missing ones;
+  the DVC report stage logs once.
+- 8 joblib workers writing to one fresh SQLite store lose no run, metric point or artifact.
+"""
+
+from __future__ import annotations
+
+import http.server
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from pipeline.config import PROJECT_ROOT, compose
+from pipeline.vocabulary import InputError
+
+MLFLOW = Path(sys.executable).with_name("mlflow")
+SERVER_START_S = 120
+ENV = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
+
+
+def _free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on right now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _start(args: list[str], module: str = "pipeline.run", cwd: Path = PROJECT_ROOT
+           ) -> subprocess.Popen:
+    """Start `python -m module args` in its own session, capturing its output."""
+    return subprocess.Popen([sys.executable, "-m", module, *args], cwd=cwd, env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+
+
+def _finish(proc: subprocess.Popen, timeout: float = 900) -> tuple[int, str, str]:
+    """Wait for a process started by `_start`; its status, stdout and stderr."""
+    out, err = proc.communicate(timeout=timeout)
+    return proc.returncode, out, err
+
+
+def _app(args: list[str], module: str = "pipeline.run", cwd: Path = PROJECT_ROOT
+         ) -> tuple[int, str, str]:
+    """Run the Hydra app (or another module) to completion."""
+    return _finish(_start(args, module, cwd))
+
+
+def _lines(text: str) -> list[str]:
+    """The non-blank lines of a stream, MLflow's own INFO log lines left out."""
+    return [line for line in text.splitlines()
+            if line.strip() and " INFO mlflow." not in line]
+
+
+def _sqlite(folder: Path) -> str:
+    """A SQLite tracking URI in `folder` (the store does not exist yet)."""
+    return f"sqlite:///{folder / 'mlflow.db'}"
+
+
+def _client(uri: str) -> Any:
+    """An MlflowClient on `uri`."""
+    from mlflow import MlflowClient
+
+    return MlflowClient(tracking_uri=uri)
+
+
+def _runs(uri: str, experiment: str, query: str = "") -> list[Any]:
+    """Every run of the experiment matching the filter, whatever its status."""
+    from mlflow.entities import ViewType
+
+    client = _client(uri)
+    found = client.get_experiment_by_name(experiment)
+    if found is None:
+        return []
+    return client.search_runs([found.experiment_id], query, run_view_type=ViewType.ALL,
+                              max_results=10_000)
+
+
+def _parents(uri: str, experiment: str) -> list[Any]:
+    """The parent (job) runs of the experiment."""
+    return [r for r in _runs(uri, experiment) if "mlflow.parentRunId" not in r.data.tags]
+
+
+def _children(uri: str, experiment: str, parent_id: str) -> list[Any]:
+    """The nested (trial) runs of one parent run."""
+    return _runs(uri, experiment, f"tags.mlflow.parentRunId = '{parent_id}'")
+
+
+def _numeric(value: Any) -> bool:
+    """Whether a summary value is logged as a metric (numbers and booleans, not None)."""
+    return isinstance(value, bool | int | float)
+
+
+def _expected_points(summary: dict) -> tuple[int, list[int]]:
+    """Metric points the parent run and each trial run should hold, from summary.json alone."""
+    trials = summary["trials"]
+    per_trial = [sum(_numeric(v) for k, v in t.items() if k != "trial") for t in trials]
+    curves = sum(_numeric(v) and not isinstance(v, bool)
+                 for t in trials for k, v in t.items() if k != "trial")
+    verdict = 2 + (summary["trials_to_success"] is not None)  # success, trials_run, (to_success)
+    return verdict + curves, per_trial
+
+
+def _points(uri: str, run: Any) -> int:
+    """Metric points stored for a run (every step of every key)."""
+    client = _client(uri)
+    return sum(len(client.get_metric_history(run.info.run_id, key)) for key in run.data.metrics)
+
+
+def _artifacts(uri: str, run_id: str, path: str | None = None) -> set[str]:
+    """Every artifact file of a run, as paths relative to its artifact root."""
+    client = _client(uri)
+    found = set()
+    for item in client.list_artifacts(run_id, path):
+        found |= _artifacts(uri, run_id, item.path) if item.is_dir else {item.path}
+    return found
+
+
+def _check_job_runs(uri: str, experiment: str, summary: dict) -> tuple[int, int, int]:
+    """Assert the job's one FINISHED parent and its trials hold everything the summary says.
+
+    Returns the counts checked: parent runs, nested runs, metric points.
+    """
+    parents = [r for r in _parents(uri, experiment)
+               if r.data.tags.get("config_digest") == summary["config_digest"]]
+    assert len(parents) == 1, [p.info.status for p in parents]
+    parent = parents[0]
+    assert parent.info.status == "FINISHED"
+    parent_points, trial_points = _expected_points(summary)
+    assert _points(uri, parent) == parent_points
+    assert {"summary.json", "figures/learning.png"} <= _artifacts(uri, parent.info.run_id)
+    children = sorted(_children(uri, experiment, parent.info.run_id),
+                      key=lambda r: int(r.data.tags["trial"]))
+    assert [int(c.data.tags["trial"]) for c in children] == [t["trial"] for t in summary["trials"]]
+    for child, trial, points in zip(children, summary["trials"], trial_points, strict=True):
+        assert child.info.status == "FINISHED"
+        assert child.data.metrics["max_height"] == pytest.approx(trial["max_height"])
+        assert _points(uri, child) == points
+        assert {"trial.png", "record.npz", "evaluation.json"} <= _artifacts(uri, child.info.run_id)
+    return 1, len(children), parent_points + sum(trial_points)
+
+
+# ---------------------------------------------------------------------------------------------
+# A real tracking server
+
+
+@pytest.fixture(scope="module")
+def mlflow_server(tmp_path_factory) -> Iterator[tuple[str, Path]]:
+    """A real `mlflow server` on 127.0.0.1 with a temporary SQLite backend and artifact folder."""
+    folder = tmp_path_factory.mktemp("server")
+    port = _free_port()
+    uri = f"http://127.0.0.1:{port}"
+    artifacts = folder / "artifacts"
+    with open(folder / "server.log", "w") as log:
+        server = subprocess.Popen(
+            [str(MLFLOW), "server", "--host", "127.0.0.1", "--port", str(port), "--workers", "1",
+             "--backend-store-uri", _sqlite(folder), "--artifacts-destination", str(artifacts)],
+            cwd=folder, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+            env={**ENV, "MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false"},
+        )
+        try:
+            _wait_healthy(uri, server, folder / "server.log")
+            yield uri, artifacts
+        finally:
+            os.killpg(server.pid, signal.SIGTERM)
+            try:
+                server.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(server.pid, signal.SIGKILL)
+                server.wait()
+
+
+def _wait_healthy(uri: str, server: subprocess.Popen, log: Path) -> None:
+    """Wait until the server answers /health with OK; fail if it exits or takes too long."""
+    deadline = time.monotonic() + SERVER_START_S
+    while True:
+        assert server.poll() is None, log.read_text()[-2000:]
+        try:
+            with urllib.request.urlopen(f"{uri}/health", timeout=1) as response:
+                if response.read() == b"OK":
+                    return
+        except OSError:
+            pass
+        assert time.monotonic() < deadline, "mlflow server did not start"
+        time.sleep(0.5)
+
+
+@pytest.mark.slow
+def test_job_logs_to_a_real_mlflow_server_and_a_rerun_is_skipped(mlflow_server, tmp_path):
+    """tracking=server: parent and trial runs, metrics and artifacts read back from the server."""
+    uri, artifacts = mlflow_server
+    args = ["tracking=server", f"tracking.uri={uri}", "tracking.experiment=server",
+            "trials.max=2", "seed=0"]
+    started = time.monotonic()
+    status, out, err = _app([*args, f"hydra.run.dir={tmp_path}/job"])
+    elapsed = time.monotonic() - started
+    assert status == 0, err
+    summary = json.loads((tmp_path / "job" / "summary.json").read_text())
+    parents, nested, points = _check_job_runs(uri, "server", summary)
+    # The artifacts went through the server into its artifact folder, not beside the job.
+    assert [p.name for p in artifacts.rglob("*.json")].count("summary.json") == 1
+    print(f"\nserver job: {elapsed:.1f} s, {parents} parent, {nested} nested runs, "
+          f"{points} metric points")
+
+    status, out, err = _app([*args, f"hydra.run.dir={tmp_path}/again"])
+    assert status == 0, err
+    parent_id = _parents(uri, "server")[0].info.run_id
+    skip = [line for line in _lines(out) if line.startswith("skip ")]
+    assert len(skip) == 1 and f"{uri}/#/experiments/" in skip[0] and parent_id in skip[0]
+    assert len(_parents(uri, "server")) == 1
+    assert not (tmp_path / "again").exists()
+
+
+@pytest.mark.parametrize("multirun", [False, True])
+def test_unreachable_server_stops_in_seconds_before_any_trial(tmp_path, multirun):
+    """Nothing listens on the port: one line naming the URI, exit 2, no folder, no retry loop."""
+    uri = f"http://127.0.0.1:{_free_port()}"
+    where = (["-m", f"hydra.sweep.dir={tmp_path}/sweep", "seed=0,1"] if multirun
+             else [f"hydra.run.dir={tmp_path}/job"])
+    started = time.monotonic()
+    status, out, err = _app([*where, "tracking=server", f"tracking.uri={uri}"])
+    elapsed = time.monotonic() - started
+    assert status == 2, err
+    lines = _lines(err)
+    assert len(lines) == 1 and uri in lines[0] and "/health" in lines[0], err
+    assert "Traceback" not in err and "Warning" not in err
+    assert list(tmp_path.iterdir()) == []
+    assert elapsed < 20, elapsed  # MLflow's own retries (7, exponential backoff) take minutes
+    print(f"\nunreachable server ({'multirun' if multirun else 'single run'}): {elapsed:.1f} s")
+
+
+class _NotMlflow(http.server.BaseHTTPRequestHandler):
+    """A web server that is not MLflow: /health answers 404."""
+
+    def do_GET(self) -> None:
+        """Answer every path with 404."""
+        self.send_error(404)
+
+    def log_message(self, *args: Any) -> None:
+        """Keep the test output quiet."""
+
+
+def test_a_server_that_is_not_mlflow_is_refused_with_one_line():
+    """Something answers on the port, but not MLflow's /health: refused, naming what it said."""
+    from pipeline.tracking import check_server
+
+    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _NotMlflow)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    uri = f"http://127.0.0.1:{httpd.server_address[1]}"
+    try:
+        with pytest.raises(InputError, match="Not Found") as caught:
+            check_server(uri)
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    message = str(caught.value)
+    assert "tracking.uri" in message and uri in message and "\n" not in message
+
+
+def test_tracking_uri_without_a_scheme_is_refused():
+    """A host:port without http:// names the field and shows the expected forms."""
+    with pytest.raises(InputError, match=r"tracking.uri = '127.0.0.1:5000'.*http://"):
+        compose(["tracking.uri=127.0.0.1:5000"])
+
+
+# ---------------------------------------------------------------------------------------------
+# Interrupted jobs
+
+
+def _wait_for(condition: Any, proc: subprocess.Popen, what: str, timeout: float = 300) -> None:
+    """Poll `condition()` until true; fail if the process ends first or time runs out."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if proc.poll() is not None:
+            pytest.fail(f"the job ended before {what}: {proc.communicate()}")
+        if time.monotonic() > deadline:
+            proc.kill()
+            pytest.fail(f"no {what} within {timeout} s")
+        time.sleep(0.005)
+
+
+def _assert_interrupted(proc: subprocess.Popen, signum: int) -> None:
+    """The job ended on the signal: status 128 + signum, one line naming it, no traceback."""
+    status, out, err = _finish(proc)
+    lines = _lines(err)
+    name = signal.Signals(signum).name
+    assert status == 128 + signum, err
+    assert len(lines) == 1 and lines[0].startswith(f"interrupted by {name}"), err
+
+
+def test_a_signal_inside_a_deferred_block_arrives_when_it_ends():
+    """signals_deferred (staging move, clean-up, marking runs KILLED) finishes, then stops."""
+    from pipeline.errors import Interrupted, interruptible, signals_deferred
+
+    finished, before = [], signal.getsignal(signal.SIGTERM)
+    with pytest.raises(Interrupted) as caught, interruptible():
+        with signals_deferred():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)
+            finished.append(True)
+        finished.append(False)  # not reached: Interrupted is raised as the block ends
+    assert finished == [True] and caught.value.signum == signal.SIGTERM
+    assert signal.getsignal(signal.SIGTERM) is before  # handlers restored
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM,
+                                    pytest.param(signal.SIGINT, marks=pytest.mark.slow)])
+def test_signal_mid_trial_leaves_no_run_and_no_files(tmp_path, signum):
+    """MLflow is written only after the trials: a job stopped in trial 1 leaves nothing."""
+    uri = _sqlite(tmp_path)
+    out = tmp_path / "outputs"
+    proc = _start([f"hydra.run.dir={out}/job", f"tracking.uri={uri}", "tracking.experiment=sig"])
+    _wait_for(lambda: list(out.glob(".job.staging.*/trials/1/model.json")), proc, "trial 1")
+    proc.send_signal(signum)
+    _assert_interrupted(proc, signum)
+    assert list(out.iterdir()) == []  # neither the job folder nor its staging folder
+    assert _client(uri).get_experiment_by_name("sig") is not None  # created before the trials
+    assert _runs(uri, "sig") == []
+
+
+@pytest.mark.slow
+def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path):
+    """SIGTERM once the parent run exists: every run ends KILLED or FINISHED, never RUNNING;
+    the re-run is not skipped (nothing FINISHED) and leaves one FINISHED parent."""
+    uri = _sqlite(tmp_path)
+    out = tmp_path / "outputs"
+    args = [f"tracking.uri={uri}", "tracking.experiment=log", "tracking.rerun=false", "seed=0"]
+    proc = _start([f"hydra.run.dir={out}/job", *args])
+    # The job creates the store before trial 1; only then may this process open it.
+    _wait_for(lambda: list(out.glob(".job.staging.*/trials/1")), proc, "trial 1")
+    _wait_for(lambda: _runs(uri, "log", "attributes.status = 'RUNNING'"), proc, "a RUNNING run")
+    proc.send_signal(signal.SIGTERM)
+    _assert_interrupted(proc, signal.SIGTERM)
+    runs = _runs(uri, "log")
+    assert {r.info.status for r in runs} <= {"KILLED", "FINISHED"}
+    assert [r.info.status for r in _parents(uri, "log")] == ["KILLED"]
+    assert list(out.iterdir()) == []
+
+    status, _, err = _app([f"hydra.run.dir={out}/again", *args])
+    assert status == 0, err
+    assert sorted(r.info.status for r in _parents(uri, "log")) == ["FINISHED", "KILLED"]
+
+
+# ---------------------------------------------------------------------------------------------
+# Re-running a sweep
+
+
+@pytest.mark.slow
+def test_rerun_of_a_sweep_runs_only_the_missing_jobs(tmp_path):
+    """Seed 0 finished; the sweep seed=0,1 skips it (one line, where it is) and runs seed 1."""
+    uri = _sqlite(tmp_path)
+    args = [f"tracking.uri={uri}", "tracking.experiment=rerun", "tracking.rerun=false",
+            "trials.max=1"]
+    status, _, err = _app(["-m", f"hydra.sweep.dir={tmp_path}/first", *args, "seed=0"])
+    assert status == 0, err
+    [first] = _parents(uri, "rerun")
+    status, out, err = _app(["-m", f"hydra.sweep.dir={tmp_path}/second", *args, "seed=0,1"])
+    assert status == 0, err
+    skips = [line for line in _lines(out) if line.startswith("skip ")]
+    assert len(skips) == 1 and "seed0" in skips[0] and first.info.run_id in skips[0], out
+    assert str(next((tmp_path / "first").glob("0_*"))) in skips[0]  # the earlier job folder
+    parents = _parents(uri, "rerun")
+    assert sorted(p.data.tags["seed"] for p in parents) == ["0", "1"]
+    assert {p.info.status for p in parents} == {"FINISHED"}
+    assert [p.name[:2] for p in (tmp_path / "second").glob("*_*")] == ["1_"]
+
+
+@pytest.mark.slow
+def test_dvc_report_stage_logs_a_config_once(tmp_path):
+    """`python -m pipeline.dvc_stages report` twice on the same outputs: one parent run."""
+    from pipeline.steps import run_trials
+
+    uri = _sqlite(tmp_path)
+    config = compose(["trials.max=1", f"tracking.uri={uri}", "tracking.experiment=dvc",
+                      "tracking.rerun=false"])
+    (tmp_path / "params.yaml").write_text(yaml.safe_dump(config.as_dict(), sort_keys=False))
+    run_trials(config, tmp_path / "outputs")
+    status, out, err = _app(["report"], "pipeline.dvc_stages", tmp_path)
+    assert status == 0, err
+    assert not [line for line in _lines(out) if line.startswith("skip ")]
+    status, out, err = _app(["report"], "pipeline.dvc_stages", tmp_path)
+    assert status == 0, err
+    skips = [line for line in _lines(out) if line.startswith("skip ")]
+    assert len(skips) == 1 and str(tmp_path / "outputs") in skips[0], out
+    summary = json.loads((tmp_path / "outputs" / "summary.json").read_text())
+    _check_job_runs(uri, "dvc", summary)
+
+
+# ---------------------------------------------------------------------------------------------
+# Parallel safety
+
+
+@pytest.mark.slow
+def test_eight_joblib_workers_on_one_fresh_sqlite_store_lose_nothing(tmp_path):
+    """8 workers, 8 seeds, one new SQLite store: every run, metric point and artifact is there,
+    and the store was created once, before the workers started."""
+    uri = _sqlite(tmp_path)
+    started = time.monotonic()
+    status, out, err = _app([
+        "-m", f"hydra.sweep.dir={tmp_path}/sweep", "hydra/launcher=joblib",
+        "hydra.launcher.n_jobs=8", f"tracking.uri={uri}", "tracking.experiment=par",
+        "trials.max=2", "seed=0,1,2,3,4,5,6,7",
+    ])
+    elapsed = time.monotonic() - started
+    assert status == 0, err
+    assert (out + err).count("Creating initial MLflow database tables") == 1
+    assert "UserWarning" not in err  # a failing Hydra callback is only a warning
+    summaries = [json.loads(p.read_text()) for p in (tmp_path / "sweep").glob("*/summary.json")]
+    assert sorted(s["config"]["seed"] for s in summaries) == list(range(8))
+    counts = [_check_job_runs(uri, "par", s) for s in summaries]
+    parents, nested, points = (sum(c) for c in zip(*counts, strict=True))
+    assert parents == len(_parents(uri, "par")) == 8
+    assert nested + parents == len(_runs(uri, "par"))
+    print(f"\n8 workers: {elapsed:.0f} s, {parents} parent runs, {nested} nested runs, "
+          f"{points} metric points")

@@ -95,6 +95,7 @@ tracking:
   uri: null
   experiment: swingup
   rerun: true
+  skip_finished: true
 trials:
   max: 8
 capture:

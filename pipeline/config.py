@@ -168,6 +168,7 @@ class BandwidthSearchConfig:
         default_factory=lambda: [0.25, 0.5, 1.0, 2.0, 4.0, float("inf")])
     folds: int = 5
     sweeps: int = 2
+    split: str = "contiguous"
 
 
 @dataclass
@@ -195,6 +196,7 @@ class LwrConfig:
         if self.search.folds < 2:
             raise InputError(
                 f"config model.lwr.search.folds = {self.search.folds!r}: expected >= 2")
+        _one_of("model.lwr.search.split", self.search.split, ("contiguous", "shuffled", "trials"))
         if self.search.sweeps < 1:
             raise InputError(
                 f"config model.lwr.search.sweeps = {self.search.sweeps!r}: expected >= 1")
@@ -206,6 +208,7 @@ class ModelConfig:
     angle_at: str = "mid_frame"  # Eq. 1 (parametric)
     window_frames: int = 6  # Eq. 1 (parametric)
     trial_smoothing: float = 1.0e-6  # smoothing-spline penalty for the robot trials' states
+    after_plan_s: float = 0.0  # free swing after the plan kept as training data
     lwr: LwrConfig = field(default_factory=LwrConfig)  # nonparametric
 
     def __post_init__(self) -> None:
@@ -216,6 +219,7 @@ class ModelConfig:
         _one_of("model.kind", self.kind, ("parametric", "nonparametric"))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
         _positive("model.trial_smoothing", self.trial_smoothing)
+        _non_negative("model.after_plan_s", self.after_plan_s)
 
 
 @dataclass
@@ -247,6 +251,7 @@ class PlannerConfig:
     braking_fraction: float = 0.5
     max_iterations: int = 200
     support: SupportConfig = field(default_factory=SupportConfig)
+    step_weight: float = 0.0
 
     def __post_init__(self) -> None:
         if self.knot_spacing_frames < 1:
@@ -263,6 +268,7 @@ class PlannerConfig:
             raise InputError(f"config planner.braking_fraction = {self.braking_fraction!r}: "
                              "expected a value in (0, 1]")
         _non_negative("planner.support.weight", self.support.weight)
+        _non_negative("planner.step_weight", self.step_weight)
         _positive("planner.support.min_relative", self.support.min_relative)
         if self.max_iterations < 1:
             raise InputError(

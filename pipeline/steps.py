@@ -162,7 +162,8 @@ def local_model_settings(config: Config):
     from stages.fit.lwr import BandwidthSearch
 
     m = config.model.lwr
-    search = BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps)
+    search = BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps,
+                             m.search.split)
     fixed = None if m.bandwidths is None else tuple(m.bandwidths)
     return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
                               search=search, bandwidths=fixed)
@@ -190,6 +191,7 @@ def planner_settings(config: Config):
         max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
         capture_velocity=config.capture.velocity_rad_s,
         support=DataSupport(weight=p.support.weight, min_relative=p.support.min_relative),
+        step_weight=p.step_weight,
     )
 
 
@@ -209,7 +211,8 @@ def plan(config: Config, job: Path, k: int) -> None:
     else:
         start = np.array([-np.pi, 0.0, 0.0, 0.0])
         rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
-        result = plan_swing_up(model, target, demo, start, planner_settings(config), rows)
+        last = demo.swing_accel if learner.last_plan is None else np.array(learner.last_plan)
+        result = plan_swing_up(model, target, demo, start, planner_settings(config), rows, last)
     io.save_plan(out, result)
 
 
@@ -265,7 +268,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     )
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
-    rows = training_rows(record, k, config.model.trial_smoothing)
+    rows = training_rows(record, k, config.model.trial_smoothing, config.model.after_plan_s)
     io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
 
 

@@ -12,6 +12,8 @@ kind: nonparametric
 # recording, Eq. 1 explains the one-step changes to an RMSE of 0.40 rad/s at 1e-6, 0.14 at
 # 1e-5 (0.14 on the true states too).
 trial_smoothing: 1.0e-5
+# Seconds of the free swing after the plan (no balance controller) also kept as training data.
+after_plan_s: 0.0
 # Eq. 1 options, unused by this model (every model config has the same keys for DVC's params).
 angle_at: mid_frame
 window_frames: 6

@@ -16,3 +16,5 @@ window_frames: 6
 # one-step fit: 0.549 at 1e-5, 0.556 at 1e-6, 0.561 at 1e-7, ideal 0.564), and a 2-3% low a2
 # is enough for plans to overshoot. The window sums average the noise this leaves.
 trial_smoothing: 1.0e-6
+# Seconds of the free swing after the plan (no balance controller) also kept as training data.
+after_plan_s: 0.0

@@ -31,3 +31,6 @@ max_iterations: 200
 support:
   weight: 100.0
   min_relative: 0.5
+# Trust region on the step from the last trial's hand motion (the demonstration's before the
+# first plan): weight on (u - u_last)^2 per frame, 0 off.
+step_weight: 0.0

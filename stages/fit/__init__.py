@@ -37,17 +37,23 @@ ROW_COLUMNS = ("trial", "frame", "theta", "theta_dot", "x", "x_dot", "u", "theta
 TRIAL, FRAME, THETA_K, THETA_DOT_K, U_K, THETA_NEXT, THETA_DOT_NEXT = 0, 1, 2, 3, 6, 7, 8
 
 
-def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6) -> np.ndarray:
+def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
+                  after_plan_s: float = 0.0) -> np.ndarray:
     """Regression rows from one trial's swing-up segment, as the robot itself observed it.
 
     States come from smoothing the trial's vision measurements offline (stamped at capture
     time, so the delay drops out). Kept: open-loop frames before the balance controller took
-    over, not at the workspace limit, and inside the span the measurements cover. Frames after
-    the switch (or after the pendulum was lost) are left out: the balance controller's large
-    commands are not followed by the hand, and they corrupt the fit.
+    over, not at the workspace limit, and inside the span the measurements cover, plus up to
+    `after_plan_s` of the free swing after the plan when the balance controller never took
+    over (the hand parking gently: the same region of states, other hand motions). Frames
+    after the switch (or after the pendulum was lost) are left out: the balance controller's
+    large commands are not followed by the hand, and they corrupt the fit.
     """
     states_at = _smoothed_states(record, lam)
-    last = record.switch_frame if record.switch_frame >= 0 else record.open_loop_frames
+    if record.switch_frame >= 0:
+        last = record.switch_frame
+    else:
+        last = record.open_loop_frames + int(round(after_plan_s / FRAME_DT))
     covered = record.t + FRAME_DT <= record.measured_t[-1] - 0.05
     frames = np.arange(min(last, record.commanded.size))
     keep = frames[covered[frames] & ~record.at_limit[frames] & ~record.at_limit[frames + 1]]
@@ -163,7 +169,7 @@ def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskMod
     inputs, targets = lwr_data(rows)
     if settings.bandwidths is None:
         tuned, rmse = tune_bandwidths(inputs, targets, LWR_PERIODIC, settings.ridge,
-                                      settings.search)
+                                      settings.search, groups=rows[:, TRIAL])
     else:
         tuned, rmse = np.asarray(settings.bandwidths, dtype=float), None
     return TaskModel(

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.model_selection import GridSearchCV, KFold
+from sklearn.model_selection import GridSearchCV, GroupKFold, KFold
 
 from pipeline.vocabulary import InputError
 
@@ -191,6 +191,7 @@ class BandwidthSearch:
     multipliers: tuple[float, ...]  # candidate bandwidths, in units of each input's spread
     folds: int
     sweeps: int
+    split: str = "contiguous"  # contiguous | shuffled | trials (see `cross_validation_folds`)
 
 
 def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
@@ -202,8 +203,24 @@ def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
     return np.where(spread > 1e-9, spread, 1.0)
 
 
+def cross_validation_folds(split: str, n_folds: int, groups: np.ndarray | None):
+    """The folds of the bandwidth search and the groups to split by.
+
+    "contiguous": stretches of the stored rows (whole parts of trajectories); "shuffled":
+    random frames (fixed seed), the classic leave-out estimate, which rewards interpolating
+    along a trajectory; "trials": whole trials held out (`groups`), which asks whether a new
+    trajectory is predicted, falling back to contiguous stretches while there is one trial.
+    """
+    if split == "trials" and groups is not None and np.unique(groups).size >= 2:
+        return GroupKFold(n_splits=min(n_folds, np.unique(groups).size)), groups
+    if split == "shuffled":
+        return KFold(n_splits=n_folds, shuffle=True, random_state=0), None
+    return KFold(n_splits=n_folds), None
+
+
 def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], ridge: float,
-                    search: BandwidthSearch) -> tuple[np.ndarray, float]:
+                    search: BandwidthSearch,
+                    groups: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """Per-input bandwidths by cross-validation: (bandwidths, cross-validated RMSE).
 
     scikit-learn's GridSearchCV scores candidates on contiguous folds (held-out stretches of a
@@ -219,7 +236,7 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
     spread = input_spread(X, periodic)
     candidates = np.sort(np.asarray(search.multipliers, dtype=float))
     current = np.full(X.shape[1], candidates[-1])
-    folds = KFold(n_splits=min(search.folds, len(y)))
+    folds, groups = cross_validation_folds(search.split, min(search.folds, len(y)), groups)
     score = np.nan
     for _ in range(search.sweeps):
         for j in range(X.shape[1]):
@@ -230,8 +247,8 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
                 grid.append(tuple(trial * spread))
             cv = GridSearchCV(LocallyWeightedRegression(periodic=periodic, ridge=ridge),
                               {"bandwidths": grid}, scoring="neg_mean_squared_error", cv=folds,
-                              refit=False).fit(X, y)
-            chosen = widest_within_one_standard_error(cv.cv_results_, folds.get_n_splits())
+                              refit=False).fit(X, y, groups=groups)
+            chosen = widest_within_one_standard_error(cv.cv_results_, cv.n_splits_)
             current[j] = candidates[chosen]
             score = float(np.sqrt(-cv.cv_results_["mean_test_score"][chosen]))
     return current * spread, score

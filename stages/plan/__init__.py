@@ -57,6 +57,9 @@ class PlannerSettings:
     capture_angle: float
     capture_velocity: float
     support: DataSupport = DataSupport(weight=0.0, min_relative=0.5)
+    # Trust region on the step from the last executed hand motion: weight on (u - u_last)^2
+    # per frame (0: off), so that the plan stays where the last trial gave the model data.
+    step_weight: float = 0.0
 
 
 def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
@@ -265,10 +268,12 @@ def optimise_knots(
 def plan_swing_up(
     model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
     settings: PlannerSettings, rows: np.ndarray | None = None,
+    last_accel: np.ndarray | None = None,
 ) -> Plan:
     """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo.
 
-    `rows` is the training database a nonparametric model answers its queries from.
+    `rows` is the training database a nonparametric model answers its queries from;
+    `last_accel` the hand motion of the last trial, for the step trust region.
     """
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
@@ -276,6 +281,8 @@ def plan_swing_up(
     seed = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
     limit = settings.workspace_m - settings.workspace_margin_m
     ws = np.sqrt(settings.workspace_weight)
+    step_scale = np.sqrt(settings.step_weight) if last_accel is not None else 0.0
+    last = np.zeros(n) if last_accel is None else np.resize(np.asarray(last_accel, float), n)
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         accel = basis @ q
@@ -293,9 +300,9 @@ def plan_swing_up(
         jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
         jac_workspace = ws * (beyond * np.sign(stop))[:, None] * jac_stop
         support, jac_support = support_residuals(run, settings.support)
-        residuals = np.concatenate([tracked, workspace, support])
+        residuals = np.concatenate([tracked, workspace, support, step_scale * (accel - last)])
         jacobian = np.vstack([jac_states.reshape(-1, q.size), jac_terminal, jac_effort,
-                              jac_workspace, jac_support])
+                              jac_workspace, jac_support, step_scale * basis])
         return residuals, jacobian
 
     knots, cost, iterations = optimise_knots(residuals_and_jacobian, seed,

@@ -13,3 +13,4 @@ search:
   multipliers: [0.25, 0.5, 1.0, 2.0, 4.0, .inf]
   folds: 5
   sweeps: 2
+  split: contiguous

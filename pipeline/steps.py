@@ -116,12 +116,12 @@ def _skip(path: Path) -> None:
 
 def fit(config: Config, job: Path, k: int) -> None:
     """Stage `fit` on files: task model from all trials so far, balance policy (Eq. 3-5)."""
-    from pipeline.vocabulary import BalanceData
-    from stages.fit import fit_balance, fit_task_model
-
     out = trial_dir(job, k) / "model.json"
     if not trial_needed(config, job, k):
         return _skip(out)
+    from pipeline.vocabulary import BalanceData
+    from stages.fit import fit_balance, fit_task_model
+
     rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
     model = fit_task_model(config.model.kind, rows, config.model.angle_at,
                            config.model.window_frames)
@@ -156,11 +156,11 @@ def planner_settings(config: Config):
 
 def plan(config: Config, job: Path, k: int) -> None:
     """Stage `plan` on files: imitation on trial 1, then the optimised swing-up."""
-    from stages.plan import adjusted_target, imitation_plan, plan_swing_up
-
     out = trial_dir(job, k) / "plan.npz"
     if not trial_needed(config, job, k):
         return _skip(out)
+    from stages.plan import adjusted_target, imitation_plan, plan_swing_up
+
     demo = io.load_demonstration(Path(job) / "ingest" / "demonstration.npz")
     learner = _previous(job, k)
     target = adjusted_target(demo, learner.delta_theta, learner.c)
@@ -175,12 +175,12 @@ def plan(config: Config, job: Path, k: int) -> None:
 
 def execute(config: Config, job: Path, k: int) -> None:
     """Stage `execute` on files: run the plan on the MuJoCo robot."""
-    from stages.execute import ExecutionSettings
-    from stages.execute import execute as run_trial
-
     out = trial_dir(job, k) / "record.npz"
     if not trial_needed(config, job, k):
         return _skip(out)
+    from stages.execute import ExecutionSettings
+    from stages.execute import execute as run_trial
+
     the_plan = io.load_plan(trial_dir(job, k) / "plan.npz")
     balance = io.load_balance(trial_dir(job, k) / "model.json")
     settings = ExecutionSettings(
@@ -194,6 +194,13 @@ def execute(config: Config, job: Path, k: int) -> None:
 
 def evaluate(config: Config, job: Path, k: int) -> None:
     """Stage `evaluate` on files: verdict, next learner state, training database."""
+    folder = trial_dir(job, k)
+    previous_db = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+    if not trial_needed(config, job, k):
+        _skip(folder / "evaluation.json")
+        io.write_json(folder / "learner.json", _previous(job, k))
+        io.write_npz(folder / "database.npz", rows=previous_db)
+        return
     from stages.evaluate import (
         AdjustSettings,
         EvaluationSettings,
@@ -202,13 +209,6 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     )
     from stages.fit import training_rows
 
-    folder = trial_dir(job, k)
-    previous_db = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
-    if not trial_needed(config, job, k):
-        _skip(folder / "evaluation.json")
-        io.write_json(folder / "learner.json", _previous(job, k))
-        io.write_npz(folder / "database.npz", rows=previous_db)
-        return
     record = io.load_record(folder / "record.npz")
     the_plan = io.load_plan(folder / "plan.npz")
     model = io.load_model(folder / "model.json")

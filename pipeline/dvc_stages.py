@@ -60,21 +60,21 @@ def main(argv: list[str] | None = None) -> None:
         report(config, OUTPUTS, UNROLLED_TRIALS)
 
 
-def composed_params() -> dict:
-    """`conf/` composed with no overrides, as plain data (what params.yaml holds)."""
+def composed_params(overrides: list[str] | None = None) -> dict:
+    """`conf/` composed, as plain data; with no overrides, what params.yaml holds."""
     from pipeline.config import compose
 
-    return compose().as_dict()
+    return compose(overrides).as_dict()
 
 
-def write_params(path: Path) -> None:
-    """Regenerate params.yaml from conf/ (DVC's `exp run` does the same through Hydra)."""
+def write_params(path: Path, overrides: list[str] | None = None) -> None:
+    """Regenerate params.yaml from conf/ (DVC's `exp run -S` does the same through Hydra)."""
     import yaml
 
     from pipeline.io import write_text
 
     header = "# Generated from conf/ by `python -m pipeline.dvc_stages params`; do not edit.\n"
-    write_text(path, header + yaml.safe_dump(composed_params(), sort_keys=False))
+    write_text(path, header + yaml.safe_dump(composed_params(overrides), sort_keys=False))
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""End to end: the Hydra app, the DVC parameters, determinism and clean errors."""
+"""End to end: the Hydra app, the DVC parameters and clean errors (determinism:
+test_determinism.py)."""
 
 from __future__ import annotations
 
@@ -135,14 +136,3 @@ def test_parametric_planner_succeeds_by_trial_3_for_most_seeds(tmp_path):
     for r in results:  # a1, a2 near the paper's (a1 0.0056-0.0094, a2 0.55-0.57)
         for t in r["trials"][1:]:
             assert 0.0 < t["alpha1"] < 0.015 and 0.53 < t["alpha2"] < 0.60
-
-
-@pytest.mark.slow
-def test_same_config_and_seed_give_the_same_numbers(tmp_path):
-    """Determinism: two runs of one config and seed give identical summaries."""
-    from pipeline.steps import run_trials
-
-    config = compose(["seed=3", "tracking=off", "trials.max=3"])
-    first = run_trials(config, tmp_path / "a")
-    second = run_trials(config, tmp_path / "b")
-    assert first["trials"] == second["trials"]

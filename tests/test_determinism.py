@@ -1,0 +1,118 @@
+"""Determinism: one config and seed give identical summary.json numbers on every path.
+
+Four real paths: in-process (`pipeline.steps.run_trials`), the CLI serial
+(`python -m pipeline.run`), the CLI in parallel (joblib launcher, two workers) and DVC
+(`dvc repro` in a fresh copy of the project). The three processes start together when the
+module's first test runs and work while the in-process reference is computed; each test then
+waits for its own. Thread counts differ on purpose: BLAS/OpenMP use 4 threads in the serial CLI
+run, 1 in the parallel workers and the library default in process and under DVC.
+Everything in summary.json is compared except `runs.NOT_COMPARED` (the tracking settings).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from runs import Run, numbers, processes, read_summary, sweep_summaries
+
+from pipeline.config import PROJECT_ROOT, compose
+from pipeline.dvc_stages import write_params
+
+SEED = 1  # succeeds on trial 2: imitation, then a plan on the learned model; cheap under DVC
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+pytestmark = pytest.mark.slow
+
+
+def threads(n: int) -> dict[str, str]:
+    """Environment variables fixing the BLAS and OpenMP thread counts to n."""
+    return {name: str(n) for name in THREAD_VARIABLES}
+
+
+def project_copy(target: Path) -> Path:
+    """The project as a fresh clone has it (working-tree contents of its files), git-initialised."""
+    listed = subprocess.run(
+        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+        cwd=PROJECT_ROOT, capture_output=True, check=True,
+    ).stdout.decode().split("\0")
+    for name in listed:
+        source = PROJECT_ROOT / name
+        if name and source.is_file():
+            (target / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, target / name)
+    subprocess.run(["git", "init", "-q"], cwd=target, check=True)
+    return target
+
+
+@pytest.fixture(scope="module")
+def started(tmp_path_factory) -> Iterator[tuple[Path, dict[str, Run]]]:
+    """The CLI serial, CLI parallel and DVC runs, started together; killed if left running."""
+    root = tmp_path_factory.mktemp("determinism")
+    copy = project_copy(root / "project")
+    write_params(copy / "params.yaml", [f"seed={SEED}"])  # what `dvc exp run -S` writes
+    bin_dir = str(Path(sys.executable).parent)
+    dvc_env = {"PATH": bin_dir + os.pathsep + os.environ["PATH"], "DVC_NO_ANALYTICS": "1"}
+    with processes(root / "logs") as group:
+        runs = {
+            "dvc": group.start("dvc", [str(Path(bin_dir) / "dvc"), "repro", "--quiet"],
+                               cwd=copy, env=dvc_env),
+            "serial": group.app("serial", [
+                f"seed={SEED}", f"tracking.uri=sqlite:///{root}/mlflow.db",
+                f"hydra.run.dir={root}/serial",
+            ], env=threads(4)),
+            "parallel": group.app("parallel", [
+                "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"seed=0,{SEED}",
+                "tracking=off", f"hydra.sweep.dir={root}/parallel",
+            ], env=threads(1)),
+        }
+        yield root, runs
+
+
+@pytest.fixture(scope="module")
+def reference(started, tmp_path_factory) -> dict:
+    """The in-process run of the default config with SEED (the others run meanwhile)."""
+    from pipeline.steps import run_trials
+
+    return run_trials(compose([f"seed={SEED}"]), tmp_path_factory.mktemp("in_process"))
+
+
+def test_not_compared_entries_are_only_the_tracking_settings(reference):
+    """The comparison drops the tracking settings and their digest, and nothing else."""
+    kept = numbers(reference)
+    assert set(reference) - set(kept) == {"config_digest"}
+    assert set(reference["config"]) - set(kept["config"]) == {"tracking"}
+    assert kept["trials"] == reference["trials"] and len(kept["trials"]) == 2
+
+
+def test_cli_serial_run_matches_in_process(started, reference):
+    """`python -m pipeline.run` (tracking on, 4 BLAS threads) gives the in-process numbers."""
+    root, runs = started
+    runs["serial"].finish()
+    assert numbers(read_summary(root / "serial")) == numbers(reference)
+
+
+def test_cli_parallel_runs_match_in_process(started, reference, job):
+    """Two joblib workers (1 BLAS thread each) give the in-process numbers of both seeds."""
+    root, runs = started
+    runs["parallel"].finish()
+    by_seed = sweep_summaries(root / "parallel")
+    assert sorted(by_seed) == [0, SEED]
+    _, seed0 = job  # conftest: the in-process run of seed 0 with tracking off
+    assert numbers(by_seed[0]) == numbers(seed0)
+    assert numbers(by_seed[SEED]) == numbers(reference)
+    assert by_seed[0]["trials"] != by_seed[SEED]["trials"]  # the seed reaches each worker
+
+
+def test_dvc_repro_matches_in_process(started, reference):
+    """`dvc repro` of the unrolled stages, one process per stage, gives the in-process numbers."""
+    root, runs = started
+    runs["dvc"].finish()
+    outputs = root / "project" / "outputs"
+    assert numbers(read_summary(outputs)) == numbers(reference)
+    assert (outputs / "mlflow.db").exists()  # the report stage ran with tracking on

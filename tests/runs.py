@@ -5,6 +5,7 @@ Shared by tests/test_determinism.py and tests/test_launchers.py.
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import signal
@@ -25,7 +26,7 @@ NOT_COMPARED = ("config.tracking", "config_digest")
 
 def numbers(summary: dict) -> dict:
     """summary.json without the entries in NOT_COMPARED: what identical runs agree on exactly."""
-    kept = json.loads(json.dumps(summary))
+    kept = copy.deepcopy(summary)
     for dotted in NOT_COMPARED:
         *parents, leaf = dotted.split(".")
         node = kept

@@ -76,10 +76,12 @@ def started(tmp_path_factory) -> Iterator[tuple[Path, dict[str, Run]]]:
 
 @pytest.fixture(scope="module")
 def reference(started, tmp_path_factory) -> dict:
-    """The in-process run of the default config with SEED (the others run meanwhile)."""
+    """summary.json of the in-process run of the default config with SEED (others run meanwhile)."""
     from pipeline.steps import run_trials
 
-    return run_trials(compose([f"seed={SEED}"]), tmp_path_factory.mktemp("in_process"))
+    folder = tmp_path_factory.mktemp("in_process")
+    run_trials(compose([f"seed={SEED}"]), folder)
+    return read_summary(folder)
 
 
 def test_not_compared_entries_are_only_the_tracking_settings(reference):
@@ -103,7 +105,7 @@ def test_cli_parallel_runs_match_in_process(started, reference, job):
     runs["parallel"].finish()
     by_seed = sweep_summaries(root / "parallel")
     assert sorted(by_seed) == [0, SEED]
-    _, seed0 = job  # conftest: the in-process run of seed 0 with tracking off
+    seed0 = read_summary(job[0])  # conftest: the in-process run of seed 0, tracking off
     assert numbers(by_seed[0]) == numbers(seed0)
     assert numbers(by_seed[SEED]) == numbers(reference)
     assert by_seed[0]["trials"] != by_seed[SEED]["trials"]  # the seed reaches each worker

@@ -21,7 +21,7 @@ import yaml
 from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 from hydra.utils import instantiate
-from runs import numbers, processes, sweep_summaries
+from runs import numbers, processes, read_summary, sweep_summaries
 
 from pipeline.config import PROJECT_ROOT, compose
 from pipeline.run import preflight
@@ -105,16 +105,17 @@ TRIALS = 1  # the imitation trial: each job is short, and still writes its whole
 
 @pytest.fixture(scope="module")
 def in_process(tmp_path_factory) -> Callable[[int], dict]:
-    """The in-process summary of a seed (trials.max = TRIALS, tracking off), computed once."""
+    """summary.json of the in-process run of a seed (trials.max = TRIALS, tracking off), once."""
     from pipeline.steps import run_trials
 
     done: dict[int, dict] = {}
 
     def summary(seed: int) -> dict:
-        """The in-process summary of `seed`."""
+        """summary.json of the in-process run of `seed`."""
         if seed not in done:
-            config = compose([f"seed={seed}", f"trials.max={TRIALS}", "tracking=off"])
-            done[seed] = run_trials(config, tmp_path_factory.mktemp(f"seed{seed}"))
+            folder = tmp_path_factory.mktemp(f"seed{seed}")
+            run_trials(compose([f"seed={seed}", f"trials.max={TRIALS}", "tracking=off"]), folder)
+            done[seed] = read_summary(folder)
         return done[seed]
 
     return summary

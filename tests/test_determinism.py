@@ -118,3 +118,18 @@ def test_dvc_repro_matches_in_process(started, reference):
     outputs = root / "project" / "outputs"
     assert numbers(read_summary(outputs)) == numbers(reference)
     assert (outputs / "mlflow.db").exists()  # the report stage ran with tracking on
+
+
+def test_bytecode_in_stage_folders_leaves_the_dvc_pipeline_up_to_date(started):
+    """Python's __pycache__ in dependency folders does not count (.dvcignore): still up to date."""
+    root, runs = started
+    runs["dvc"].finish()
+    copy = root / "project"
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([sys.executable, "-c", "import stages.fit, stages.plan, stages.execute"],
+                   cwd=copy, env=env, check=True)
+    assert list(copy.glob("stages/*/__pycache__/*.pyc"))
+    dvc = str(Path(sys.executable).parent / "dvc")
+    status = subprocess.run([dvc, "status", "--quiet"], cwd=copy, capture_output=True,
+                            text=True, env={**env, "DVC_NO_ANALYTICS": "1"})
+    assert status.returncode == 0, status.stdout + status.stderr

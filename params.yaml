@@ -47,6 +47,7 @@ model:
   angle_at: mid_frame
   window_frames: 6
   trial_smoothing: 1.0e-06
+  after_plan_s: 0.0
   lwr:
     bandwidths: null
     oversmoothing: 2.0
@@ -62,6 +63,7 @@ model:
       - .inf
       folds: 5
       sweeps: 2
+      split: contiguous
 planner:
   knot_spacing_frames: 6
   weights:
@@ -82,6 +84,7 @@ planner:
   support:
     weight: 100.0
     min_relative: 0.5
+  step_weight: 0.0
 adjust:
   strategy: delta_theta
   initial: 0.5

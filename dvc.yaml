@@ -71,6 +71,16 @@ stages:
       params:
         - model.kind
         - model.angle_at
+        - model.window_frames
+        - model.lwr.bandwidths
+        - model.lwr.oversmoothing
+        - model.lwr.ridge
+        - model.lwr.cutoff
+        - model.lwr.search.multipliers
+        - model.lwr.search.folds
+        - model.lwr.search.sweeps
+        - model.lwr.search.split
+        - model.lwr.search.rule
         - balance.q
         - balance.r
         - trials.max
@@ -89,8 +99,10 @@ stages:
         - pipeline/vocabulary.py
         - pipeline/task.py
         - stages/plan
+        - stages/fit
         - outputs/ingest/demonstration.npz
         - outputs/trials/${item.prev}/learner.json
+        - outputs/trials/${item.prev}/database.npz
         - outputs/trials/${key}/model.json
       params:
         - planner
@@ -149,7 +161,8 @@ stages:
         - planner.weights
         - planner.control_weight
         - planner.transition_weights
-        - smoothing.swing
+        - model.trial_smoothing
+        - model.after_plan_s
         - trials.max
       outs:
         - outputs/trials/${key}/evaluation.json

@@ -49,6 +49,12 @@ model:
   trial_smoothing: 1.0e-06
   after_plan_s: 0.0
   lwr:
+    inputs:
+    - theta
+    - theta_dot
+    - x
+    - x_dot
+    - u
     bandwidths: null
     oversmoothing: 2.0
     ridge: 0.001
@@ -63,7 +69,8 @@ model:
       - .inf
       folds: 5
       sweeps: 2
-      split: contiguous
+      split: shuffled
+      rule: one_standard_error
 planner:
   knot_spacing_frames: 6
   weights:

@@ -169,10 +169,15 @@ class BandwidthSearchConfig:
     folds: int = 5
     sweeps: int = 2
     split: str = "contiguous"
+    rule: str = "one_standard_error"
+
+
+LWR_INPUT_NAMES = ("theta", "theta_dot", "x", "x_dot", "u")
 
 
 @dataclass
 class LwrConfig:
+    inputs: list[str] = field(default_factory=lambda: list(LWR_INPUT_NAMES))
     bandwidths: list[float] | None = None
     oversmoothing: float = 2.0
     ridge: float = 1.0e-3
@@ -180,6 +185,8 @@ class LwrConfig:
     search: BandwidthSearchConfig = field(default_factory=BandwidthSearchConfig)
 
     def __post_init__(self) -> None:
+        for name in self.inputs:
+            _one_of("model.lwr.inputs", name, LWR_INPUT_NAMES)
         if self.bandwidths is not None:
             if len(self.bandwidths) != 5:
                 raise InputError(f"config model.lwr.bandwidths has {len(self.bandwidths)} "
@@ -197,6 +204,7 @@ class LwrConfig:
             raise InputError(
                 f"config model.lwr.search.folds = {self.search.folds!r}: expected >= 2")
         _one_of("model.lwr.search.split", self.search.split, ("contiguous", "shuffled", "trials"))
+        _one_of("model.lwr.search.rule", self.search.rule, ("one_standard_error", "best"))
         if self.search.sweeps < 1:
             raise InputError(
                 f"config model.lwr.search.sweeps = {self.search.sweeps!r}: expected >= 1")

@@ -233,7 +233,7 @@ def write_plot_data(job: Path, trials: list[int]) -> None:
     job = Path(job)
     summary = _summary(job)
     wanted = set(trials)
-    columns = ["trial", "max_height", "cost", "alpha1", "alpha2", "delta_theta"]
+    columns = ["trial", "max_height", "cost", "alpha1", "alpha2", "delta_theta", "c"]
     rows = [[t.get(c) for c in columns] for t in summary["trials"] if t["trial"] in wanted]
     io.write_text(job / "plots" / "learning.csv", _csv(columns, rows))
 

@@ -163,10 +163,10 @@ def local_model_settings(config: Config):
 
     m = config.model.lwr
     search = BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps,
-                             m.search.split)
+                             m.search.split, m.search.rule)
     fixed = None if m.bandwidths is None else tuple(m.bandwidths)
     return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
-                              search=search, bandwidths=fixed)
+                              search=search, bandwidths=fixed, inputs=tuple(m.inputs))
 
 
 def reward_weights(config: Config):

@@ -137,3 +137,41 @@ def test_parametric_planner_succeeds_by_trial_3_for_most_seeds(tmp_path):
     for r in results:  # a1, a2 near the paper's (a1 0.0056-0.0094, a2 0.55-0.57)
         for t in r["trials"][1:]:
             assert 0.0 < t["alpha1"] < 0.015 and 0.53 < t["alpha2"] < 0.60
+
+
+@pytest.mark.slow
+def test_model_by_adjust_sweep_runs_in_parallel_and_is_tracked(tmp_path):
+    """Issue 3's sweep: model x adjust on 2 joblib workers, each job a run with nested trials,
+    its summary carrying the nonparametric model's bandwidths and the task parameters."""
+    from mlflow.tracking import MlflowClient
+
+    uri = f"sqlite:///{tmp_path}/mlflow.db"
+    result = subprocess.run(
+        [sys.executable, "-m", "pipeline.run", "-m", "model=parametric,nonparametric",
+         "adjust=delta_theta,c", "trials.max=2", "hydra/launcher=joblib",
+         "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}/sweep",
+         f"tracking.uri={uri}", "tracking.experiment=sweep"],
+        capture_output=True, text=True, cwd=PROJECT_ROOT, timeout=900,
+    )
+    assert result.returncode == 0, result.stderr
+    summaries = [json.loads(p.read_text()) for p in (tmp_path / "sweep").glob("*/summary.json")]
+    choices = {(s["config"]["model"]["kind"], s["config"]["adjust"]["strategy"])
+               for s in summaries}
+    assert choices == {(m, a) for m in ("parametric", "nonparametric") for a in ("delta_theta", "c")}
+    for summary in summaries:
+        planned = summary["trials"][1]
+        assert planned["kind"] == "planned" and "c" in planned and "delta_theta" in planned
+        if summary["config"]["model"]["kind"] == "nonparametric":
+            assert planned["alpha1"] is None and planned["cv_bandwidth_theta"] > 0
+            assert planned["bandwidth_theta"] == pytest.approx(2 * planned["cv_bandwidth_theta"])
+        else:
+            assert "cv_bandwidth_theta" not in planned and planned["alpha2"] > 0.5
+    assert len(list((tmp_path / "sweep").glob("*/swingup.rrd"))) == 4
+    client = MlflowClient(tracking_uri=uri)
+    experiment = client.get_experiment_by_name("sweep")
+    runs = client.search_runs([experiment.experiment_id])
+    parents = [r for r in runs if "mlflow.parentRunId" not in r.data.tags]
+    assert {(r.data.tags["model"], r.data.tags["adjust"]) for r in parents} == choices
+    assert len(runs) - len(parents) == 8  # two nested trial runs per job
+    nonparametric = [r for r in parents if r.data.tags["model"] == "nonparametric"]
+    assert all("cv_bandwidth_theta" in r.data.metrics for r in nonparametric)

@@ -141,6 +141,7 @@ class LocalModelSettings:
     oversmoothing: float
     search: BandwidthSearch
     bandwidths: tuple[float, ...] | None = None  # fixed instead of cross-validated
+    inputs: tuple[str, ...] = LWR_INPUTS  # the candidate inputs; the others are left out
 
 
 def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -168,8 +169,9 @@ def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskMod
     """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7)."""
     inputs, targets = lwr_data(rows)
     if settings.bandwidths is None:
+        used = np.isin(LWR_INPUTS, settings.inputs)
         tuned, rmse = tune_bandwidths(inputs, targets, LWR_PERIODIC, settings.ridge,
-                                      settings.search, groups=rows[:, TRIAL])
+                                      settings.search, groups=rows[:, TRIAL], used=used)
     else:
         tuned, rmse = np.asarray(settings.bandwidths, dtype=float), None
     return TaskModel(

@@ -100,6 +100,9 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         self.bandwidths_ = self._check_hyperparameters(X.shape[1])
         self.X_, self.y_ = X, y
         self.n_features_in_ = X.shape[1]
+        # Fixed per fit, so that a single query (the planner's rollout) does no set-up work.
+        self.used_ = np.flatnonzero(np.isfinite(self.bandwidths_))
+        self.angular_ = np.isin(self.used_, self.periodic)
         self.tree_ = cKDTree(self._embed(X))
         return self
 
@@ -132,9 +135,8 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         a straight line in theta, which beyond the data overstates how gravity grows.
         """
         queries = np.atleast_2d(np.asarray(X, dtype=float))
-        used = np.flatnonzero(np.isfinite(self.bandwidths_))
+        used, angular = self.used_, self.angular_
         h = self.bandwidths_[used]
-        angular = np.isin(used, self.periodic)
         index, mask = self._neighbours(queries)
         stored = self.X_[index][..., used]
         at = queries[:, None, used]
@@ -156,12 +158,13 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         regulariser = np.full(design.shape[2], self.ridge)
         regulariser[0] = 1e-12
         normal += np.diag(regulariser)
-        rhs = np.einsum("qk,qki,qk->qi", w, design, y)
-        beta = np.linalg.solve(normal, rhs[..., None])[..., 0]
+        # One solve for the fit (rhs) and for A^-1 e0 (the weights' effect on the prediction).
+        rhs = np.zeros(normal.shape[:2] + (2,))
+        rhs[..., 0] = np.einsum("qk,qki,qk->qi", w, design, y)
+        rhs[:, 0, 1] = 1.0
+        solved = np.linalg.solve(normal, rhs)
+        beta, v = solved[..., 0], solved[..., 1]
         residual = y - np.einsum("qki,qi->qk", design, beta)
-        e0 = np.zeros(design.shape[2])
-        e0[0] = 1.0
-        v = np.linalg.solve(normal, np.broadcast_to(e0, beta.shape)[..., None])[..., 0]
         s = np.einsum("qki,qi->qk", design, v)
         moving = np.einsum("qk,qkd->qd", w * residual * s, z) / h
         n_linear, n_angular = int((~angular).sum()), int(angular.sum())
@@ -192,6 +195,7 @@ class BandwidthSearch:
     folds: int
     sweeps: int
     split: str = "contiguous"  # contiguous | shuffled | trials (see `cross_validation_folds`)
+    rule: str = "one_standard_error"  # or "best": the candidate with the best mean score
 
 
 def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:
@@ -219,8 +223,8 @@ def cross_validation_folds(split: str, n_folds: int, groups: np.ndarray | None):
 
 
 def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], ridge: float,
-                    search: BandwidthSearch,
-                    groups: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+                    search: BandwidthSearch, groups: np.ndarray | None = None,
+                    used: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """Per-input bandwidths by cross-validation: (bandwidths, cross-validated RMSE).
 
     scikit-learn's GridSearchCV scores candidates on contiguous folds (held-out stretches of a
@@ -229,17 +233,18 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
     `search.sweeps` times, starting from the widest. Each input keeps the widest bandwidth whose
     score is within one standard error of the best (the one-standard-error rule): along a few
     trajectories the inputs change together and the best score alone picks relevances at
-    random. A multiplier `inf` leaves the input out: cross-validation then says whether it
+    random. Inputs not `used` are left out without a search. A multiplier `inf` leaves the input out: cross-validation then says whether it
     matters at all (an input left in, however wide its kernel, keeps a local linear slope,
     which along a few trajectories is spurious and which the planner would exploit).
     """
     spread = input_spread(X, periodic)
     candidates = np.sort(np.asarray(search.multipliers, dtype=float))
-    current = np.full(X.shape[1], candidates[-1])
+    used = np.ones(X.shape[1], dtype=bool) if used is None else np.asarray(used, dtype=bool)
+    current = np.where(used, candidates[-1], np.inf)
     folds, groups = cross_validation_folds(search.split, min(search.folds, len(y)), groups)
     score = np.nan
     for _ in range(search.sweeps):
-        for j in range(X.shape[1]):
+        for j in np.flatnonzero(used):
             grid = []
             for m in candidates:
                 trial = current.copy()
@@ -248,7 +253,8 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
             cv = GridSearchCV(LocallyWeightedRegression(periodic=periodic, ridge=ridge),
                               {"bandwidths": grid}, scoring="neg_mean_squared_error", cv=folds,
                               refit=False).fit(X, y, groups=groups)
-            chosen = widest_within_one_standard_error(cv.cv_results_, cv.n_splits_)
+            chosen = (int(np.argmax(cv.cv_results_["mean_test_score"])) if search.rule == "best"
+                      else widest_within_one_standard_error(cv.cv_results_, cv.n_splits_))
             current[j] = candidates[chosen]
             score = float(np.sqrt(-cv.cv_results_["mean_test_score"][chosen]))
     return current * spread, score

@@ -1,0 +1,109 @@
+"""Planning on the nonparametric model (§4, §6.1, §7): exact Jacobians and the data support."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pipeline import io
+from pipeline.steps import local_model_settings, planner_settings
+from stages.fit import fit_nonparametric
+from stages.plan import (
+    DataSupport,
+    adjusted_target,
+    knot_basis,
+    plan_swing_up,
+    rollout,
+    support_residuals,
+    theta_dot_model,
+)
+
+START = np.array([-np.pi, 0.0, 0.0, 0.0])
+
+
+@pytest.fixture(scope="module")
+def database(job):
+    """The training rows after the imitation trial of the session's job (a real trial)."""
+    folder, _ = job
+    return io.read_npz(folder / "trials" / "1" / "database.npz")["rows"]
+
+
+@pytest.fixture(scope="module")
+def lwr_model(database):
+    """The nonparametric model fitted to it, bandwidths by cross-validation."""
+    from pipeline.config import compose
+
+    return fit_nonparametric(database, local_model_settings(compose(["model=nonparametric"])))
+
+
+def test_cross_validated_model_reports_its_bandwidths(lwr_model, database):
+    assert lwr_model.kind == "nonparametric" and lwr_model.n_frames == len(database)
+    assert set(lwr_model.cv_bandwidths) == {"theta", "theta_dot", "x", "x_dot", "u"}
+    for name, value in lwr_model.bandwidths.items():  # null: the input is left out
+        cv = lwr_model.cv_bandwidths[name]
+        assert (value is None) == (cv is None) or np.isinf(cv)
+        if value is not None and np.isfinite(cv):
+            assert value == pytest.approx(2.0 * cv)  # the oversmoothing factor
+    assert lwr_model.bandwidths["theta"] is not None  # the angle always matters
+    assert 0 < lwr_model.cv_rmse < 1.0
+
+
+def _knots(demo):
+    _, basis = knot_basis(demo.transition, 6)
+    return basis, np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
+
+
+def test_rollout_and_support_jacobians_match_central_differences(demo, lwr_model, database):
+    predict = theta_dot_model(lwr_model, database)
+    basis, knots = _knots(demo)
+    run = rollout(predict, START, basis @ knots, basis)
+    assert run.support is not None and run.support.shape == (demo.transition,)
+    step = 1e-5
+    for j in range(0, knots.size, 3):
+        dq = np.zeros_like(knots)
+        dq[j] = step
+        plus = rollout(predict, START, basis @ (knots + dq))
+        minus = rollout(predict, START, basis @ (knots - dq))
+        np.testing.assert_allclose(run.sensitivities[:, :, j],
+                                   (plus.states - minus.states) / (2 * step), atol=1e-4)
+        np.testing.assert_allclose(run.support_jacobian[:, j],
+                                   (plus.support - minus.support) / (2 * step), atol=1e-5)
+
+
+def test_support_term_is_zero_with_data_and_its_jacobian_is_exact(demo, lwr_model, database):
+    predict = theta_dot_model(lwr_model, database)
+    basis, knots = _knots(demo)
+    run = rollout(predict, START, basis @ knots, basis)
+    residuals, _ = support_residuals(run, DataSupport(weight=100.0, min_relative=1e-6))
+    assert np.all(residuals == 0.0)  # everywhere supported at this threshold
+    off, _ = support_residuals(run, DataSupport(weight=0.0, min_relative=1.0))
+    assert off.size == 0
+    strict = DataSupport(weight=100.0, min_relative=2.0)  # twice the typical support
+    residuals, jacobian = support_residuals(run, strict)
+    assert np.all(residuals >= 0) and residuals.max() > 0
+    step = 1e-5
+    for j in range(0, knots.size, 4):
+        dq = np.zeros_like(knots)
+        dq[j] = step
+        plus = support_residuals(rollout(predict, START, basis @ (knots + dq), basis), strict)[0]
+        minus = support_residuals(rollout(predict, START, basis @ (knots - dq), basis), strict)[0]
+        np.testing.assert_allclose(jacobian[:, j], (plus - minus) / (2 * step), atol=1e-4)
+
+
+def test_the_support_term_keeps_the_plan_where_the_model_has_data(config, demo, lwr_model,
+                                                                 database):
+    settings = planner_settings(config)
+    target = adjusted_target(demo, 0.0, 0.0)
+    plans = {}
+    for weight in (0.0, 1e4):
+        tuned = replace(settings, support=DataSupport(weight=weight, min_relative=1.2))
+        plans[weight] = plan_swing_up(lwr_model, target, demo, START, tuned, database)
+    lowest = {}
+    for weight, plan in plans.items():
+        assert plan.kind == "planned" and np.all(np.isfinite(plan.accel))
+        assert np.abs(plan.accel).max() <= config.robot.hand.accel_limit_m_s2 + 1e-9
+        run = rollout(theta_dot_model(lwr_model, database), START, plan.accel)
+        lowest[weight] = run.support.min()
+    assert lowest[1e4] > lowest[0.0]

@@ -157,7 +157,8 @@ def test_model_by_adjust_sweep_runs_in_parallel_and_is_tracked(tmp_path):
     summaries = [json.loads(p.read_text()) for p in (tmp_path / "sweep").glob("*/summary.json")]
     choices = {(s["config"]["model"]["kind"], s["config"]["adjust"]["strategy"])
                for s in summaries}
-    assert choices == {(m, a) for m in ("parametric", "nonparametric") for a in ("delta_theta", "c")}
+    assert choices == {(m, a) for m in ("parametric", "nonparametric")
+                       for a in ("delta_theta", "c")}
     for summary in summaries:
         planned = summary["trials"][1]
         assert planned["kind"] == "planned" and "c" in planned and "delta_theta" in planned

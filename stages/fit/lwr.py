@@ -227,15 +227,15 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
                     used: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """Per-input bandwidths by cross-validation: (bandwidths, cross-validated RMSE).
 
-    scikit-learn's GridSearchCV scores candidates on contiguous folds (held-out stretches of a
-    trajectory, not random frames, whose neighbours in time would make every bandwidth look
-    good), one input at a time over `search.multipliers` times the input's spread, repeated
-    `search.sweeps` times, starting from the widest. Each input keeps the widest bandwidth whose
-    score is within one standard error of the best (the one-standard-error rule): along a few
-    trajectories the inputs change together and the best score alone picks relevances at
-    random. Inputs not `used` are left out without a search. A multiplier `inf` leaves the input out: cross-validation then says whether it
-    matters at all (an input left in, however wide its kernel, keeps a local linear slope,
-    which along a few trajectories is spurious and which the planner would exploit).
+    scikit-learn's GridSearchCV scores candidates on the folds of `search.split` (see
+    `cross_validation_folds`), one input at a time over `search.multipliers` times the input's
+    spread, repeated `search.sweeps` times, starting from the widest. With the default rule
+    each input keeps the widest bandwidth whose score is within one standard error of the best
+    (the one-standard-error rule): along a few trajectories the inputs change together and the
+    best score alone picks relevances at random. A multiplier `inf` leaves the input out:
+    cross-validation then says whether it matters at all (an input left in, however wide its
+    kernel, keeps a local linear slope, which along a few trajectories can be spurious and
+    which the planner would exploit). Inputs not `used` are left out without a search.
     """
     spread = input_spread(X, periodic)
     candidates = np.sort(np.asarray(search.multipliers, dtype=float))

@@ -2,6 +2,7 @@
 seed: 0
 robot:
   name: default
+  mjcf_path: null
   physics_hz: 600
   hand:
     mass_kg: 1.5

@@ -104,6 +104,7 @@ class EstimatorConfig:
 @dataclass
 class RobotConfig:
     name: str = "default"
+    mjcf_path: str | None = None
     physics_hz: int = 600
     hand: HandConfig = field(default_factory=HandConfig)
     servo: ServoConfig = field(default_factory=ServoConfig)

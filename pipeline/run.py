@@ -87,7 +87,7 @@ def preflight(argv: list[str]) -> None:
     from hydra.errors import HydraException
 
     from pipeline.config import compose
-    from pipeline.steps import check_user_recordings
+    from pipeline.steps import check_user_files
     from pipeline.vocabulary import InputError
 
     given = [a for a in argv if "=" in a and not a.startswith("-")
@@ -102,7 +102,7 @@ def preflight(argv: list[str]) -> None:
                   else [override.get_value_element_as_str()])
         for value in values:
             try:
-                check_user_recordings(compose([f"{key}={value}"]))
+                check_user_files(compose([f"{key}={value}"]))
             except InputError as error:
                 raise InputError(f"{error} (from override {override.input_line!r})") from None
 

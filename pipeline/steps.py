@@ -39,13 +39,18 @@ def user_path(path: str) -> Path:
     return p if p.is_absolute() else PROJECT_ROOT / p
 
 
-def check_user_recordings(config: Config) -> None:
-    """Check the format of the user's recordings the config names (before any job starts)."""
+def check_user_files(config: Config) -> None:
+    """Check the user's files the config names, before any job starts: the format of the
+    recordings, and that a robot MJCF compiles and has the joints and actuator it needs."""
     from stages.ingest import read_recording
 
     for source in (config.demo.path, config.demo.balance_path):
         if source:
             read_recording(user_path(source))
+    if config.robot.mjcf_path:
+        from stages.execute.world import build_world
+
+        build_world(config.robot)
 
 
 def _write_recording(path: Path, recording) -> None:
@@ -67,9 +72,13 @@ def _copy_user_file(config: Config, source: str, target: Path,
 
 
 def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
-    """The demonstration files in `job/demo/`: the user's, or the synthetic demonstrator's."""
+    """The demonstration files in `job/demo/`: the user's, or the synthetic demonstrator's.
+
+    The first step of a job, so it checks all the user's files before anything is written.
+    """
     from stages.ingest.demonstrator import demonstrate_balancing, demonstrate_swing_up
 
+    check_user_files(config)
     d, human = config.demo, config.demo.demonstrator
     swing_path = Path(job) / "demo" / "demonstration.csv"
     balance_path = Path(job) / "demo" / "balancing.csv"

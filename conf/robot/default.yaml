@@ -2,6 +2,10 @@
 # distributed mass. Rod plus tip ball give an effective length I/(m*l_c) of about 0.290 m, so
 # the ideal alpha2 = dt*g/l is about 0.56 at dt = 1/60 s, as in the paper's Eq. 1.
 name: default
+# A MuJoCo model of your own instead of the one built from these values (path, relative to the
+# project root): it needs a limited slide joint "slider", a hinge "hinge" (0 upright) and an
+# actuator "hand_force" on the slider; its timestep must divide 1/60 s.
+mjcf_path: null
 physics_hz: 600  # MuJoCo timestep 1/600 s, 10 substeps per 60 Hz control frame
 hand:
   mass_kg: 1.5

@@ -8,7 +8,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from pipeline.config import RobotConfig
+from pathlib import Path
+
+from pipeline.config import PROJECT_ROOT, RobotConfig
 from pipeline.vocabulary import FRAME_DT, InputError
 
 SLIDER, HINGE, ACTUATOR = "slider", "hinge", "hand_force"
@@ -54,8 +56,9 @@ def robot_mjcf(robot: RobotConfig) -> str:
 class World:
     """A MuJoCo robot: physics accessors by plain name; no task logic."""
 
-    def __init__(self, model: mujoco.MjModel) -> None:
-        """Wrap a compiled model that has the slider, hinge and hand actuator."""
+    def __init__(self, model: mujoco.MjModel, source: str = "robot MJCF") -> None:
+        """Wrap a compiled model that has the slider, hinge and hand actuator (`source` names
+        it in errors)."""
         self.model = model
         self.data = mujoco.MjData(model)
         names = {
@@ -67,8 +70,16 @@ class World:
             for name in wanted:
                 index = mujoco.mj_name2id(model, obj, name)
                 if index < 0:
-                    raise InputError(f"robot MJCF: no {kind} named {name!r}")
+                    raise InputError(f"{source}: no {kind} named {name!r} (expected joints "
+                                     f"{SLIDER!r}, {HINGE!r} and actuator {ACTUATOR!r})")
                 ids[name] = index
+        if not model.jnt_limited[ids[SLIDER]]:
+            raise InputError(f"{source}: joint {SLIDER!r} is not limited (its range is the "
+                             "hand's workspace)")
+        steps = FRAME_DT / model.opt.timestep
+        if abs(steps - round(steps)) > 1e-6:
+            raise InputError(f"{source}: timestep {model.opt.timestep!r} s: expected 1/60 s "
+                             "divided by a whole number")
         self._slider_q = model.jnt_qposadr[ids[SLIDER]]
         self._slider_v = model.jnt_dofadr[ids[SLIDER]]
         self._hinge_q = model.jnt_qposadr[ids[HINGE]]
@@ -128,5 +139,15 @@ class World:
 
 
 def build_world(robot: RobotConfig) -> World:
-    """Compile the robot's MJCF into a World."""
-    return World(mujoco.MjModel.from_xml_string(robot_mjcf(robot)))
+    """Compile the robot's MJCF into a World: the user's file (`robot.mjcf_path`, relative to
+    the project root) or the one built from the config."""
+    if not robot.mjcf_path:
+        return World(mujoco.MjModel.from_xml_string(robot_mjcf(robot)))
+    path = Path(robot.mjcf_path)
+    path = path if path.is_absolute() else PROJECT_ROOT / path
+    try:
+        model = mujoco.MjModel.from_xml_path(str(path))
+    except ValueError as error:
+        first = str(error).strip().splitlines()[0] if str(error).strip() else "unreadable"
+        raise InputError(f"{path}: not a MuJoCo MJCF model ({first})") from None
+    return World(model, str(path))

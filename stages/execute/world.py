@@ -5,10 +5,10 @@ Physics accessors with plain names live here, apart from the executor's task log
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
-
-from pathlib import Path
 
 from pipeline.config import PROJECT_ROOT, RobotConfig
 from pipeline.vocabulary import FRAME_DT, InputError

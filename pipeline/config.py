@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pipeline.vocabulary import InputError
+from pipeline.vocabulary import LWR_INPUTS, InputError
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
@@ -169,16 +169,13 @@ class BandwidthSearchConfig:
         default_factory=lambda: [0.25, 0.5, 1.0, 2.0, 4.0, float("inf")])
     folds: int = 5
     sweeps: int = 2
-    split: str = "contiguous"
+    split: str = "shuffled"
     rule: str = "one_standard_error"
-
-
-LWR_INPUT_NAMES = ("theta", "theta_dot", "x", "x_dot", "u")
 
 
 @dataclass
 class LwrConfig:
-    inputs: list[str] = field(default_factory=lambda: list(LWR_INPUT_NAMES))
+    inputs: list[str] = field(default_factory=lambda: list(LWR_INPUTS))
     bandwidths: list[float] | None = None
     oversmoothing: float = 2.0
     ridge: float = 1.0e-3
@@ -187,7 +184,7 @@ class LwrConfig:
 
     def __post_init__(self) -> None:
         for name in self.inputs:
-            _one_of("model.lwr.inputs", name, LWR_INPUT_NAMES)
+            _one_of("model.lwr.inputs", name, LWR_INPUTS)
         if self.bandwidths is not None:
             if len(self.bandwidths) != 5:
                 raise InputError(f"config model.lwr.bandwidths has {len(self.bandwidths)} "

@@ -13,6 +13,8 @@ import numpy as np
 
 THETA, THETA_DOT, X, X_DOT = 0, 1, 2, 3
 STATE_NAMES = ("theta", "theta_dot", "x", "x_dot")
+# The nonparametric model's candidate inputs (§4): the state and the hand acceleration u.
+LWR_INPUTS = (*STATE_NAMES, "u")
 GRAVITY = 9.81
 FRAME_DT = 1.0 / 60.0  # the vision and control rate of the paper (60 Hz)
 

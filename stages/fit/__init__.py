@@ -22,6 +22,7 @@ from sklearn.linear_model import LinearRegression
 from pipeline.vocabulary import (
     FRAME_DT,
     GRAVITY,
+    LWR_INPUTS,
     BalanceData,
     BalancePolicy,
     TaskModel,
@@ -127,8 +128,8 @@ def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 
                      angle_at=angle_at)
 
 
-# Inputs of the nonparametric model, in the order of its bandwidths; theta is an angle.
-LWR_INPUTS = ("theta", "theta_dot", "x", "x_dot", "u")
+# The nonparametric model's inputs are LWR_INPUTS, in the order of its bandwidths; theta is
+# an angle.
 LWR_PERIODIC = (0,)
 
 

@@ -189,12 +189,12 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
 
 @dataclass(frozen=True)
 class BandwidthSearch:
-    """How cross-validation searches the bandwidths (conf/model/nonparametric.yaml)."""
+    """How cross-validation searches the bandwidths (conf/model/lwr/default.yaml `search`)."""
 
     multipliers: tuple[float, ...]  # candidate bandwidths, in units of each input's spread
     folds: int
     sweeps: int
-    split: str = "contiguous"  # contiguous | shuffled | trials (see `cross_validation_folds`)
+    split: str = "shuffled"  # shuffled | contiguous | trials (see `cross_validation_folds`)
     rule: str = "one_standard_error"  # or "best": the candidate with the best mean score
 
 

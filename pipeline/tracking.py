@@ -26,7 +26,7 @@ import time
 import urllib.error
 import urllib.request
 import uuid
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,7 +39,6 @@ from pipeline.errors import signals_deferred
 from pipeline.vocabulary import FRAME_DT, THETA, InputError, X
 
 if TYPE_CHECKING:
-    from mlflow import MlflowClient
     from mlflow.entities import Run
 
 MAX_PARAM_VALUE = 500  # MLflow's historical param value limit (3.x allows 6000); stay portable
@@ -181,23 +180,37 @@ def _numeric(value: Any) -> float | None:
 
 def _log_batch(client, run_id: str, params: dict[str, str] | None = None,
                metrics: list[tuple[str, float, int]] | None = None) -> None:
-    """Log params and (key, value, step) metrics in as few log_batch calls as the limits allow."""
+    """Log params and (key, value, step) metrics in as few log_batch calls as the limits allow.
+
+    Each store call holds SIGINT/SIGTERM back (see `_store_call`).
+    """
     from mlflow.entities import Metric, Param
 
     stamp = int(time.time() * 1000)
     items = [Param(k, v) for k, v in (params or {}).items()]
     for i in range(0, len(items), PARAMS_PER_BATCH):
-        client.log_batch(run_id, params=items[i:i + PARAMS_PER_BATCH])
+        _store_call(client.log_batch, run_id, params=items[i:i + PARAMS_PER_BATCH])
     points = [Metric(k, v, stamp, step) for k, v, step in (metrics or [])]
     for i in range(0, len(points), METRICS_PER_BATCH):
-        client.log_batch(run_id, metrics=points[i:i + METRICS_PER_BATCH])
+        _store_call(client.log_batch, run_id, metrics=points[i:i + METRICS_PER_BATCH])
+
+
+def _store_call(call: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """One tracking-store call with SIGINT/SIGTERM held back until it returns.
+
+    A signal raised inside a database transaction leaves SQLAlchemy's session unusable, and
+    then even marking the run KILLED fails (seen: "Transaction ... is not on the active
+    transaction list"); held back, it interrupts between calls instead.
+    """
+    with signals_deferred():
+        return call(*args, **kwargs)
 
 
 def _log_files(client, run_id: str, paths: list[Path], artifact_path: str | None = None) -> None:
     """Log the files that exist as artifacts of a run."""
     for path in paths:
         if path is not None and Path(path).is_file():
-            client.log_artifact(run_id, str(path), artifact_path)
+            _store_call(client.log_artifact, run_id, str(path), artifact_path)
 
 
 def _trial_metrics(trial: dict) -> list[tuple[str, float, int]]:
@@ -207,25 +220,25 @@ def _trial_metrics(trial: dict) -> list[tuple[str, float, int]]:
 
 
 @contextlib.contextmanager
-def _run(client: MlflowClient, **start: Any) -> Iterator[Any]:
+def _run(**start: Any) -> Iterator[Any]:
     """mlflow.start_run(**start) as a block whose run ends KILLED on SIGINT/SIGTERM, never RUNNING.
 
-    Signals are held while the run is created and while it is marked KILLED, so a run never
-    escapes both (other errors end it FAILED, as mlflow's own block does).
+    Signals are held while the run is created and while it is ended (FINISHED, FAILED on an
+    error, KILLED on a signal), so a run never escapes both and no signal lands inside those
+    store calls (see `_store_call`).
     """
     import mlflow
 
-    active = None
+    active = _store_call(mlflow.start_run, **start)
     try:
-        with signals_deferred():
-            active = mlflow.start_run(**start)
-        with active as run:
-            yield run
+        yield active
     except KeyboardInterrupt:  # pipeline.errors.Interrupted included
-        if active is not None:
-            with signals_deferred():
-                client.set_terminated(active.info.run_id, "KILLED")
+        _store_call(mlflow.end_run, "KILLED")
         raise
+    except BaseException:
+        _store_call(mlflow.end_run, "FAILED")
+        raise
+    _store_call(mlflow.end_run, "FINISHED")
 
 
 def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,
@@ -262,7 +275,7 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         metrics += [(k, v, trial["trial"]) for k, v, _ in _trial_metrics(trial)
                     if not isinstance(trial[k], bool)]
 
-    with _run(client, experiment_id=experiment_id, run_name=job_name(config),
+    with _run(experiment_id=experiment_id, run_name=job_name(config),
               tags=tags) as parent:
         parent_id = parent.info.run_id
         _log_batch(client, parent_id, params, metrics)
@@ -271,7 +284,7 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
             folder = job / "trials" / str(k)
             child_tags = {"outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
                           "trial": str(k)}
-            with _run(client, experiment_id=experiment_id, run_name=f"trial {k}",
+            with _run(experiment_id=experiment_id, run_name=f"trial {k}",
                       nested=True, tags=child_tags) as child:
                 child_id = child.info.run_id
                 child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}

@@ -54,6 +54,12 @@ def _message(overrides: list[str]) -> str:
     ("planner.support.min_relative=0", "planner.support.min_relative"),
     ("planner.braking_fraction=0", "planner.braking_fraction"),
     ("adjust.strategy=sideways", "adjust.strategy"),
+    ("model.lwr.inputs=[theta,speed]", "model.lwr.inputs"),
+    ("model.lwr.search.split=sideways", "model.lwr.search.split"),
+    ("model.lwr.search.rule=worst", "model.lwr.search.rule"),
+    ("model.trial_smoothing=0", "model.trial_smoothing"),
+    ("model.after_plan_s=-1", "model.after_plan_s"),
+    ("planner.step_weight=-1", "planner.step_weight"),
     ("+foo=1", "foo"),
 ])
 def test_impossible_value_names_the_field(override, field):

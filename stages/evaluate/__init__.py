@@ -167,21 +167,17 @@ def next_learner_state(
         state = replace(state, last_plan=plan.accel.tolist())
     if evaluation.success:
         return replace(state, succeeded=True, history=history)
-    if adjust.strategy == "none":
-        if plan.kind == "planned":
-            entry["stall_reasons"] = stall_reasons(history, adjust)
-            entry["stalled"] = bool(entry["stall_reasons"])
-        return replace(state, history=history)
-    if plan.kind != "planned":
+    if plan.kind == "planned" and not state.adjusting:
+        entry["stall_reasons"] = stall_reasons(history, adjust)
+        entry["stalled"] = bool(entry["stall_reasons"])
+    if adjust.strategy == "none" or plan.kind != "planned":
         return replace(state, history=history)
     name = adjust.strategy
     value = getattr(state, name)
     direction = energy_direction(record, evaluation, capture_angle)
     if not state.adjusting:
-        entry["stall_reasons"] = stall_reasons(history, adjust)
-        if not entry["stall_reasons"]:
+        if not entry["stalled"]:
             return replace(state, history=history)
-        entry["stalled"] = True
         low, high = (value, None) if direction > 0 else (None, value)
         return replace(state, adjusting=True, step=adjust.step, low=low, high=high,
                        history=history, **{name: direction * adjust.initial})

@@ -135,7 +135,7 @@ LWR_PERIODIC = (0,)
 
 @dataclass(frozen=True)
 class LocalModelSettings:
-    """The nonparametric model's hyperparameters and search (conf/model/nonparametric.yaml)."""
+    """The nonparametric model's hyperparameters and search (conf/model/lwr/default.yaml)."""
 
     ridge: float
     cutoff: float
@@ -152,7 +152,7 @@ def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     the change, so that shrinking a local fit (ridge, oversmoothing) shrinks it towards "the
     velocity stays" rather than towards the mean velocity of the neighbours.
     """
-    inputs = rows[:, [THETA_K, THETA_DOT_K, 4, 5, U_K]]
+    inputs = rows[:, THETA_K:U_K + 1]  # theta, theta_dot, x, x_dot, u: adjacent columns
     return inputs, rows[:, THETA_DOT_NEXT] - rows[:, THETA_DOT_K]
 
 

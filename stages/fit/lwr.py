@@ -81,14 +81,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         The chord between two angles is never longer than their wrapped difference, so a ball
         in these coordinates contains the ball of the same radius in the wrapped metric.
         """
-        periodic = np.zeros(x.shape[1], dtype=bool)
-        periodic[list(self.periodic)] = True
         h = self.bandwidths_
-        used = np.isfinite(h)
-        columns = [x[:, ~periodic & used] / h[~periodic & used], np.zeros((len(x), 1))]
-        for j in np.flatnonzero(periodic & used):
-            columns += [np.sin(x[:, j:j + 1]) / h[j], np.cos(x[:, j:j + 1]) / h[j]]
-        return np.hstack(columns)
+        linear, angular = self.used_[~self.angular_], self.used_[self.angular_]
+        return np.hstack([x[:, linear] / h[linear], np.zeros((len(x), 1)),
+                          np.sin(x[:, angular]) / h[angular], np.cos(x[:, angular]) / h[angular]])
 
     def fit(self, X, y) -> LocallyWeightedRegression:  # noqa: N803 (scikit-learn's names)
         """Store the data (LWR is lazy: the local fits happen at query time)."""

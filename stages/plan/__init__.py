@@ -106,7 +106,9 @@ def theta_dot_model(model: TaskModel, rows: np.ndarray | None = None) -> ThetaDo
     """The one-step predictor of the given task model (nonparametric: on its training rows)."""
     if model.kind == "parametric":
         return eq1_theta_dot(model)
-    if model.kind == "nonparametric" and rows is not None:
+    if model.kind == "nonparametric":
+        if rows is None:
+            raise ValueError("a nonparametric model needs its training rows to answer queries")
         return lwr_theta_dot(model, rows)
     raise ValueError(f"unknown model kind {model.kind!r}")
 
@@ -281,8 +283,12 @@ def plan_swing_up(
     seed = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
     limit = settings.workspace_m - settings.workspace_margin_m
     ws = np.sqrt(settings.workspace_weight)
-    step_scale = np.sqrt(settings.step_weight) if last_accel is not None else 0.0
-    last = np.zeros(n) if last_accel is None else np.resize(np.asarray(last_accel, float), n)
+    stepping = settings.step_weight > 0 and last_accel is not None
+    if stepping:
+        last = np.asarray(last_accel, dtype=float)
+        if last.shape != (n,):
+            raise ValueError(f"last_accel has shape {last.shape}: expected ({n},)")
+        step_scale = np.sqrt(settings.step_weight)
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         accel = basis @ q
@@ -300,10 +306,13 @@ def plan_swing_up(
         jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
         jac_workspace = ws * (beyond * np.sign(stop))[:, None] * jac_stop
         support, jac_support = support_residuals(run, settings.support)
-        residuals = np.concatenate([tracked, workspace, support, step_scale * (accel - last)])
-        jacobian = np.vstack([jac_states.reshape(-1, q.size), jac_terminal, jac_effort,
-                              jac_workspace, jac_support, step_scale * basis])
-        return residuals, jacobian
+        residuals = [tracked, workspace, support]
+        jacobian = [jac_states.reshape(-1, q.size), jac_terminal, jac_effort, jac_workspace,
+                    jac_support]
+        if stepping:
+            residuals.append(step_scale * (accel - last))
+            jacobian.append(step_scale * basis)
+        return np.concatenate(residuals), np.vstack(jacobian)
 
     knots, cost, iterations = optimise_knots(residuals_and_jacobian, seed,
                                              settings.accel_limit, settings.max_iterations)

@@ -28,6 +28,7 @@ robot:
     length_m: 0.29
     accel_noise: 4.0
     angular_accel_noise: 4.0
+    hand_from: encoders
 demo:
   name: one_pump
   path: null
@@ -58,8 +59,11 @@ model:
     - u
     bandwidths: null
     oversmoothing: 2.0
-    ridge: 0.001
+    ridge: 1.0e-05
     cutoff: 4.0
+    local_form: control_affine
+    required:
+    - u
     search:
       multipliers:
       - 0.25
@@ -70,7 +74,7 @@ model:
       - .inf
       folds: 5
       sweeps: 2
-      split: shuffled
+      split: trials
       rule: one_standard_error
 planner:
   knot_spacing_frames: 6
@@ -84,7 +88,7 @@ planner:
     theta: 2000.0
     theta_dot: 50.0
     x: 20.0
-    x_dot: 2.0
+    x_dot: 50.0
   workspace_margin_m: 0.05
   workspace_weight: 1000000.0
   braking_fraction: 0.5

@@ -99,6 +99,10 @@ class EstimatorConfig:
     length_m: float = 0.29
     accel_noise: float = 4.0
     angular_accel_noise: float = 4.0
+    hand_from: str = "encoders"
+
+    def __post_init__(self) -> None:
+        _one_of("robot.estimator.hand_from", self.hand_from, ("encoders", "commands"))
 
 
 @dataclass
@@ -169,7 +173,7 @@ class BandwidthSearchConfig:
         default_factory=lambda: [0.25, 0.5, 1.0, 2.0, 4.0, float("inf")])
     folds: int = 5
     sweeps: int = 2
-    split: str = "shuffled"
+    split: str = "trials"
     rule: str = "one_standard_error"
 
 
@@ -178,13 +182,21 @@ class LwrConfig:
     inputs: list[str] = field(default_factory=lambda: list(LWR_INPUTS))
     bandwidths: list[float] | None = None
     oversmoothing: float = 2.0
-    ridge: float = 1.0e-3
+    ridge: float = 1.0e-5
     cutoff: float = 4.0
+    local_form: str = "control_affine"
+    required: list[str] = field(default_factory=lambda: ["u"])
     search: BandwidthSearchConfig = field(default_factory=BandwidthSearchConfig)
 
     def __post_init__(self) -> None:
         for name in self.inputs:
             _one_of("model.lwr.inputs", name, LWR_INPUTS)
+        for name in self.required:
+            _one_of("model.lwr.required", name, tuple(self.inputs))
+        _one_of("model.lwr.local_form", self.local_form, ("control_affine", "linear"))
+        if self.required and not any(math.isfinite(m) for m in self.search.multipliers):
+            raise InputError("config model.lwr.search.multipliers are all inf: expected a "
+                             "finite one for the required inputs (model.lwr.required)")
         if self.bandwidths is not None:
             if len(self.bandwidths) != 5:
                 raise InputError(f"config model.lwr.bandwidths has {len(self.bandwidths)} "

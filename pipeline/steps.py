@@ -175,7 +175,8 @@ def local_model_settings(config: Config):
                              m.search.split, m.search.rule)
     fixed = None if m.bandwidths is None else tuple(m.bandwidths)
     return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
-                              search=search, bandwidths=fixed, inputs=tuple(m.inputs))
+                              search=search, bandwidths=fixed, inputs=tuple(m.inputs),
+                              required=tuple(m.required), local_form=m.local_form)
 
 
 def reward_weights(config: Config):

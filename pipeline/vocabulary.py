@@ -76,7 +76,8 @@ class TaskModel:
     Parametric: Eq. 1 with (alpha1, alpha2); `angle_at` is where in the frame its angle terms
     are evaluated ("mid_frame" or "frame_start"). Nonparametric: locally weighted regression
     on the training database, with `bandwidths` per input (the cross-validated
-    `cv_bandwidths` times the oversmoothing factor), its `ridge` and kernel `cutoff`, and the
+    `cv_bandwidths` times the oversmoothing factor), its `ridge`, kernel `cutoff` and
+    `local_form` ("control_affine" or "linear" local models), and the
     cross-validated RMSE of theta_dot[k+1]. `n_frames` is how many robot frames it was fitted
     on (0 before any trial).
     """
@@ -91,6 +92,7 @@ class TaskModel:
     cv_rmse: float | None = None
     ridge: float | None = None
     cutoff: float | None = None
+    local_form: str | None = None  # nonparametric: "control_affine" or "linear"
 
 
 @dataclass(frozen=True)

@@ -123,3 +123,19 @@ def test_hand_stays_in_the_workspace_when_the_controller_pushes_out(config,
     assert record.at_limit.any()  # the lost pendulum makes LQR run the hand to a limit
     # MuJoCo's joint limit is soft: allow it 5 mm of give, no more.
     assert np.abs(record.true_states[:, 2]).max() <= config.robot.hand.workspace_m + 0.005
+
+
+def test_the_filter_predicts_over_the_delay_with_the_hands_measured_motion(config):
+    # A hard, fast hand motion, which the servo follows with lag: predicting over the vision
+    # delay with the hand's own (encoder) accelerations estimates the pendulum's velocity
+    # better than predicting with the commands.
+    t = np.arange(60) * FRAME_DT
+    accel = 25.0 * np.sin(2 * np.pi * 3.0 * t)
+    errors = {}
+    for source in ("encoders", "commands"):
+        robot = dataclasses.replace(config.robot, estimator=dataclasses.replace(
+            config.robot.estimator, hand_from=source))
+        record = execute(robot, accel, None, settings_for(config), rng_for(config, TRIAL_SEED, 1))
+        errors[source] = np.sqrt(np.mean(
+            (record.estimated[10:60, 1] - record.true_states[10:60, 1]) ** 2))
+    assert errors["encoders"] < 0.85 * errors["commands"]  # measured: 0.50 against 0.65 rad/s

@@ -107,3 +107,61 @@ def test_the_estimator_clones_and_sets_params_like_any_scikit_learn_estimator():
     copy = clone(model).set_params(bandwidths=(0.25,))
     assert copy.get_params()["bandwidths"] == (0.25,) and model.bandwidths == (0.5,)
     assert copy.get_params()["ridge"] == 0.01
+
+
+def pendulum_like(x: np.ndarray) -> np.ndarray:
+    """A control-affine function of an angle, a velocity and a control: f(s) + g(s) u."""
+    return np.sin(x[:, 0]) - 0.1 * x[:, 1] + np.cos(x[:, 0]) * x[:, 2] / 9.81
+
+
+@pytest.fixture(scope="module")
+def below_horizontal():
+    """Data from angles below the horizontal only (as after a first trial), random controls."""
+    n = 1500
+    x = np.column_stack([RNG.uniform(-np.pi, -np.pi / 2, n), RNG.uniform(-3, 3, n),
+                         RNG.uniform(-15, 15, n)])
+    return x, pendulum_like(x) + 0.002 * RNG.standard_normal(n)
+
+
+def test_a_control_affine_local_model_extrapolates_the_controls_effect_past_the_data(
+        below_horizontal):
+    x, y = below_horizontal
+    bandwidths = (1.0, 3.0, 30.0)
+    affine = LocallyWeightedRegression(bandwidths=bandwidths, periodic=(0,), ridge=1e-6,
+                                       affine_in=2).fit(x, y)
+    linear = LocallyWeightedRegression(bandwidths=bandwidths, periodic=(0,), ridge=1e-6).fit(x, y)
+    # Above the horizontal the control's effect changes sign (cos > 0): no data there.
+    queries = np.column_stack([np.full(7, -1.2), np.zeros(7), np.linspace(-15, 15, 7)])
+    truth = pendulum_like(queries)
+    assert np.abs(affine.predict(queries) - truth).max() < 0.1 * np.ptp(truth)
+    assert np.abs(linear.predict(queries) - truth).max() > 0.3 * np.ptp(truth)
+
+
+def test_control_affine_gradients_are_the_derivatives_of_the_prediction(below_horizontal):
+    x, y = below_horizontal
+    model = LocallyWeightedRegression(bandwidths=(0.6, 2.0, 20.0), periodic=(0,), ridge=1e-8,
+                                      affine_in=2).fit(x, y)
+    queries = np.column_stack([RNG.uniform(-3, -1.8, 20), RNG.uniform(-2, 2, 20),
+                               RNG.uniform(-10, 10, 20)])
+    fit = model.local_fit(queries)
+    for j, eps in enumerate((1e-6, 1e-6, 1e-5)):
+        step = eps * np.eye(3)[j]
+        numeric = (model.predict(queries + step) - model.predict(queries - step)) / (2 * eps)
+        np.testing.assert_allclose(fit.gradient[:, j], numeric, atol=1e-5)
+
+
+def test_cross_validation_never_leaves_out_a_required_input():
+    n = 300
+    x = RNG.uniform(-1, 1, (n, 2))
+    y = np.sin(3 * x[:, 0]) + 0.02 * RNG.standard_normal(n)  # input 1 is irrelevant ...
+    search = BandwidthSearch(multipliers=(0.25, 1.0, 4.0, np.inf), folds=5, sweeps=1)
+    free, _ = tune_bandwidths(x, y, (), 1e-3, search)
+    kept, _ = tune_bandwidths(x, y, (), 1e-3, search, required=np.array([False, True]))
+    assert np.isinf(free[1])  # ... and left out when allowed,
+    assert np.isfinite(kept[1])  # but kept (widest that scores as well) when required.
+
+
+def test_affine_in_must_name_a_non_angle_input(data):
+    x, y = data
+    with pytest.raises(InputError, match="affine_in"):
+        LocallyWeightedRegression(bandwidths=(1.0, 1.0), periodic=(0,), affine_in=0).fit(x, y)

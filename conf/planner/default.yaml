@@ -13,11 +13,14 @@ weights:
 control_weight: 0.0005
 # The transition state (the last planned frame) carries the weight it needs so that the
 # optimum ends in the capture region; the demo-seeded local optimum otherwise stops short.
+# The hand's velocity there counts too: the balance controller inherits it, and with a
+# weight of 2 plans handed over a hand moving at 1.0-1.2 m/s that LQR then ran into the
+# workspace limit (parametric seeds 0-4: trials to success 6,2,3,2,2 at 2; 2,2,2,2,2 at 50).
 transition_weights:
   theta: 2000.0
   theta_dot: 50.0
   x: 20.0
-  x_dot: 2.0
+  x_dot: 50.0
 workspace_margin_m: 0.05  # plans keep this far inside the workspace (stiff penalty: to 0.1 mm)
 workspace_weight: 1000000.0
 # ... and so does the point where the hand would stop, braking at this fraction of its

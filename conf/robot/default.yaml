@@ -35,3 +35,10 @@ estimator:
   length_m: 0.29
   accel_noise: 4.0  # std of unmodelled hand acceleration [m/s^2]
   angular_accel_noise: 4.0  # std of unmodelled angular acceleration [rad/s^2]
+  # The hand motion the filter's model is driven by. encoders: the accelerations the hand
+  # really made, which the arm's own joint sensors report without the camera's delay (the
+  # forward prediction over the 0.12 s delay then sees the servo's tracking errors); commands:
+  # the commanded accelerations. Measured on trials that end braking hard: the velocity
+  # estimate at the transition was 1.2-1.4 rad/s too fast from commands, and the balance
+  # controller did not take over a pendulum inside the capture region.
+  hand_from: encoders

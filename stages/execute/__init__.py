@@ -112,11 +112,14 @@ def execute(
     n_frames = n_open + int(round(settings.balance_s / FRAME_DT))
     delay_steps = int(round(vision.delay_s / world.timestep))
     commands = CommandHistory(n_frames)
+    # What the filter's model is driven by: the hand's own accelerations as its joint sensors
+    # report them (undelayed), or the commands (robot.estimator.hand_from).
+    hand_motion = CommandHistory(n_frames) if estimator_cfg.hand_from == "encoders" else commands
     start = world.state()
     estimator = DelayedVisionEstimator(
         start, estimator_cfg.length_m, delay_steps * world.timestep, vision.angle_noise_rad,
         vision.position_noise_m, estimator_cfg.angular_accel_noise, estimator_cfg.accel_noise,
-        commands, predict_forward=vision.predict_forward,
+        hand_motion, predict_forward=vision.predict_forward,
     )
     servo = HandServo(world, robot)
     # True (theta, x) at every physics step, so vision can look `delay_steps` into the past;
@@ -161,6 +164,8 @@ def execute(
         velocity_before = world.hand_velocity()
         servo.frame(u, history)
         hand_accel[k] = (world.hand_velocity() - velocity_before) / FRAME_DT
+        if hand_motion is not commands:
+            hand_motion.values[k] = hand_accel[k]
     return TrialRecord(
         t=t, true_states=true_states, measured_t=t - delay_steps * world.timestep,
         measured=measured, estimated=estimated, commanded=commands.values[:n_frames].copy(),

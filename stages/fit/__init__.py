@@ -143,6 +143,8 @@ class LocalModelSettings:
     search: BandwidthSearch
     bandwidths: tuple[float, ...] | None = None  # fixed instead of cross-validated
     inputs: tuple[str, ...] = LWR_INPUTS  # the candidate inputs; the others are left out
+    required: tuple[str, ...] = ("u",)  # inputs cross-validation may not leave out
+    local_form: str = "control_affine"  # or "linear" (see `affine_input`)
 
 
 def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -162,8 +164,27 @@ def local_model(model: TaskModel, rows: np.ndarray) -> LocallyWeightedRegression
     # JSON has no infinity: an input left out is stored as null.
     bandwidths = tuple(np.inf if model.bandwidths[name] is None else model.bandwidths[name]
                        for name in LWR_INPUTS)
-    return LocallyWeightedRegression(bandwidths=bandwidths, periodic=LWR_PERIODIC,
-                                     ridge=model.ridge, cutoff=model.cutoff).fit(inputs, targets)
+    return LocallyWeightedRegression(
+        bandwidths=bandwidths, periodic=LWR_PERIODIC, ridge=model.ridge, cutoff=model.cutoff,
+        affine_in=affine_input(model.local_form),
+    ).fit(inputs, targets)
+
+
+def affine_input(local_form: str | None) -> int | None:
+    """The LWR input the local models are affine in: the control u, for "control_affine".
+
+    A generic assumption about a mechanical system driven by a force or acceleration (its
+    response is affine in the drive, with a gain that depends on the state), not Eq. 1: a
+    local linear model takes the hand's effect as the same wherever its neighbours are,
+    and beyond the data, where the planner goes, that is wrong (measured: replaying the next
+    trial's commands, the energy at the transition came out 0.86 of the full swing's 2 off
+    with local linear models and 0.43 with control-affine ones, against 0.16 for Eq. 1).
+    """
+    if local_form in (None, "linear"):
+        return None
+    if local_form == "control_affine":
+        return LWR_INPUTS.index("u")
+    raise ValueError(f"unknown local model form {local_form!r}")
 
 
 def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskModel:
@@ -172,7 +193,9 @@ def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskMod
     if settings.bandwidths is None:
         used = np.isin(LWR_INPUTS, settings.inputs)
         tuned, rmse = tune_bandwidths(inputs, targets, LWR_PERIODIC, settings.ridge,
-                                      settings.search, groups=rows[:, TRIAL], used=used)
+                                      settings.search, groups=rows[:, TRIAL], used=used,
+                                      required=np.isin(LWR_INPUTS, settings.required),
+                                      affine_in=affine_input(settings.local_form))
     else:
         tuned, rmse = np.asarray(settings.bandwidths, dtype=float), None
     return TaskModel(
@@ -180,6 +203,7 @@ def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskMod
         cv_bandwidths=dict(zip(LWR_INPUTS, tuned.tolist(), strict=True)),
         bandwidths=dict(zip(LWR_INPUTS, (tuned * settings.oversmoothing).tolist(), strict=True)),
         cv_rmse=rmse, ridge=settings.ridge, cutoff=settings.cutoff,
+        local_form=settings.local_form,
     )
 
 

@@ -49,15 +49,18 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
     `bandwidths` are per input, in the input's units, and `inf` leaves an input out (neither
     in the distance nor in the local linear model); `periodic` lists inputs that are angles;
     `ridge` regularises the slopes in bandwidth-scaled units; points beyond `cutoff` bandwidths
-    (weight below exp(-cutoff**2 / 2)) are left out, found with a KD-tree.
+    (weight below exp(-cutoff**2 / 2)) are left out, found with a KD-tree. With `affine_in`
+    (an input index, the control) each local model is affine in that input rather than only
+    linear: its products with the other local features enter too.
     """
 
     def __init__(self, bandwidths: tuple[float, ...] = (1.0,), periodic: tuple[int, ...] = (),
-                 ridge: float = 1e-3, cutoff: float = 4.0):
+                 ridge: float = 1e-3, cutoff: float = 4.0, affine_in: int | None = None):
         self.bandwidths = bandwidths
         self.periodic = periodic
         self.ridge = ridge
         self.cutoff = cutoff
+        self.affine_in = affine_in
 
     def _check_hyperparameters(self, n_inputs: int) -> np.ndarray:
         """The bandwidths as an array, or an InputError naming the bad hyperparameter."""
@@ -73,6 +76,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
             raise InputError(f"LWR cutoff = {self.cutoff!r}: expected a value > 0")
         if any(not 0 <= j < n_inputs for j in self.periodic):
             raise InputError(f"LWR periodic = {self.periodic!r}: expected input indices")
+        if self.affine_in is not None and (not 0 <= self.affine_in < n_inputs
+                                           or self.affine_in in self.periodic):
+            raise InputError(f"LWR affine_in = {self.affine_in!r}: expected the index of a "
+                             "non-angle input")
         return h
 
     def _embed(self, x: np.ndarray) -> np.ndarray:
@@ -99,6 +106,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         # Fixed per fit, so that a single query (the planner's rollout) does no set-up work.
         self.used_ = np.flatnonzero(np.isfinite(self.bandwidths_))
         self.angular_ = np.isin(self.used_, self.periodic)
+        self.affine_ = self.affine_in is not None and self.affine_in in self.used_
         self.tree_ = cKDTree(self._embed(X))
         return self
 
@@ -129,6 +137,9 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         phi is the identity, except that an angle enters as (sin, cos): its local model then
         extrapolates along the circle (gravity's sin(theta) is linear in it) instead of along
         a straight line in theta, which beyond the data overstates how gravity grows.
+        With `affine_in`, the products of the centred control with the other features vanish
+        at the query: the prediction is still b0, and the gradient keeps this form (exactly
+        so without the ridge, which mixes the reparametrised slopes at order `ridge`).
         """
         queries = np.atleast_2d(np.asarray(X, dtype=float))
         used, angular = self.used_, self.angular_
@@ -146,6 +157,15 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         features = [np.ones(z.shape[:2] + (1,)), z[..., ~angular],
                     (np.sin(stored[..., angular]) - np.sin(at[..., angular])) / a_h,
                     (np.cos(stored[..., angular]) - np.cos(at[..., angular])) / a_h]
+        if self.affine_:
+            # Products of the centred control with the other local features: the local model
+            # is affine in the control, y ~ f(s) + g(s) u, with g varying across the kernel
+            # as well (a hand's effect on the pendulum changes with its angle).
+            control = int(np.flatnonzero(used == self.affine_in)[0])
+            others = np.flatnonzero(~angular)
+            others = others[others != control]
+            u = z[..., control:control + 1]
+            features += [u * z[..., others], u * features[2], u * features[3]]
         design = np.concatenate(features, axis=2)
         y = self.y_[index]
         normal = np.einsum("qk,qki,qkj->qij", w, design, design)
@@ -167,7 +187,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         slope = np.empty((len(queries), used.size))
         slope[:, ~angular] = beta[:, 1:1 + n_linear] / h[~angular]
         b_sin = beta[:, 1 + n_linear:1 + n_linear + n_angular]
-        b_cos = beta[:, 1 + n_linear + n_angular:]
+        b_cos = beta[:, 1 + n_linear + n_angular:1 + n_linear + 2 * n_angular]
         q_angle = queries[:, used[angular]]
         slope[:, angular] = (b_sin * np.cos(q_angle) - b_cos * np.sin(q_angle)) / a_h
         gradient = np.zeros(queries.shape)
@@ -220,7 +240,8 @@ def cross_validation_folds(split: str, n_folds: int, groups: np.ndarray | None):
 
 def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], ridge: float,
                     search: BandwidthSearch, groups: np.ndarray | None = None,
-                    used: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+                    used: np.ndarray | None = None, required: np.ndarray | None = None,
+                    affine_in: int | None = None) -> tuple[np.ndarray, float]:
     """Per-input bandwidths by cross-validation: (bandwidths, cross-validated RMSE).
 
     scikit-learn's GridSearchCV scores candidates on the folds of `search.split` (see
@@ -231,27 +252,36 @@ def tune_bandwidths(X: np.ndarray, y: np.ndarray, periodic: tuple[int, ...], rid
     best score alone picks relevances at random. A multiplier `inf` leaves the input out:
     cross-validation then says whether it matters at all (an input left in, however wide its
     kernel, keeps a local linear slope, which along a few trajectories can be spurious and
-    which the planner would exploit). Inputs not `used` are left out without a search.
+    which the planner would exploit). Inputs not `used` are left out without a search;
+    `required` ones are never left out (the planner acts through the control: a model that
+    ignores it cannot plan). `affine_in` is the estimator's (see `LocallyWeightedRegression`).
     """
     spread = input_spread(X, periodic)
     candidates = np.sort(np.asarray(search.multipliers, dtype=float))
     used = np.ones(X.shape[1], dtype=bool) if used is None else np.asarray(used, dtype=bool)
-    current = np.where(used, candidates[-1], np.inf)
+    finite = candidates[np.isfinite(candidates)]
+    required = np.zeros(X.shape[1], dtype=bool) if required is None else np.asarray(required, bool)
+    if required[used].any() and finite.size == 0:
+        raise InputError("LWR search multipliers are all inf: a required input needs a finite one")
+    current = np.where(used, np.where(required, finite[-1], candidates[-1]), np.inf)
     folds, groups = cross_validation_folds(search.split, min(search.folds, len(y)), groups)
     score = np.nan
     for _ in range(search.sweeps):
         for j in np.flatnonzero(used):
             grid = []
-            for m in candidates:
+            options = finite if required[j] else candidates
+            for m in options:
                 trial = current.copy()
                 trial[j] = m
                 grid.append(tuple(trial * spread))
-            cv = GridSearchCV(LocallyWeightedRegression(periodic=periodic, ridge=ridge),
+            estimator = LocallyWeightedRegression(periodic=periodic, ridge=ridge,
+                                                  affine_in=affine_in)
+            cv = GridSearchCV(estimator,
                               {"bandwidths": grid}, scoring="neg_mean_squared_error", cv=folds,
                               refit=False).fit(X, y, groups=groups)
             chosen = (int(np.argmax(cv.cv_results_["mean_test_score"])) if search.rule == "best"
                       else widest_within_one_standard_error(cv.cv_results_, cv.n_splits_))
-            current[j] = candidates[chosen]
+            current[j] = options[chosen]
             score = float(np.sqrt(-cv.cv_results_["mean_test_score"][chosen]))
     return current * spread, score
 

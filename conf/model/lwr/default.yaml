@@ -3,11 +3,21 @@
 # cross-validation on the training set each trial (see `search`).
 # Candidate inputs (the paper's: theta, theta_dot, x, x_dot, u); the others are left out.
 inputs: [theta, theta_dot, x, x_dot, u]
+# Inputs cross-validation may not leave out: the planner acts through the control, and a model
+# that ignores it cannot plan (measured: along the first trial's single trajectory CV left u
+# out in 5 of 5 seeds, and the next plan repeated the imitation).
+required: [u]
 bandwidths: null
+# The form of each local model. control_affine: linear in the state features and affine in the
+# control, y ~ f(s) + g(s) u (a generic property of a force- or acceleration-driven mechanism,
+# not Eq. 1's structure); linear: linear in all inputs. Replaying the next trial's commands,
+# the energy at the transition is predicted to 0.43 (control_affine) against 0.86 (linear)
+# of the full swing's 2 (mean error over 126 trials; Eq. 1: 0.16).
+local_form: control_affine
 # §7: "the planner needed oversmoothed models": the bandwidths used are the cross-validated
 # (or fixed) ones times this factor.
 oversmoothing: 2.0
-ridge: 0.001  # on the slopes, in bandwidth-scaled units
+ridge: 1.0e-5  # on the slopes, in bandwidth-scaled units (1e-3: 0.48 instead of 0.43 above)
 cutoff: 4.0  # bandwidths; points farther away (weight below exp(-8)) are left out
 search:
   # Candidate bandwidths in units of each input's spread on the training set, searched one
@@ -15,13 +25,12 @@ search:
   multipliers: [0.25, 0.5, 1.0, 2.0, 4.0, .inf]
   folds: 5
   sweeps: 2
-  # Which rows each fold holds out: shuffled (random frames, fixed seed: the classic
-  # leave-out estimate), contiguous (stretches of trajectories) or trials (whole trials).
-  # Measured on one-pump seeds 0-4 (trials to success, 8 at most): shuffled 5,5,7,8,5;
-  # contiguous none of 5 by trial 8 (3 of 5 with rule=best); trials 2 of 5 (3 with best). Contiguous folds are the ones that find x
-  # and x_dot irrelevant, as the paper reports; shuffled ones keep x as a narrow proxy for the
-  # phase of a trajectory.
-  split: shuffled
+  # Which rows each fold holds out: trials (whole trials: is a new trajectory predicted?
+  # contiguous stretches while there is only one trial), contiguous (stretches of
+  # trajectories) or shuffled (random frames, fixed seed: the classic leave-out estimate,
+  # which rewards interpolating along a trajectory and keeps x as a proxy for its phase).
+  # trials finds x and x_dot irrelevant, as the paper reports (§4).
+  split: trials
   # one_standard_error: each input keeps the widest bandwidth within one standard error of
   # the best score (stable choices on few trajectories); best: the best score.
   rule: one_standard_error

@@ -49,6 +49,12 @@ def _finite(name: str, value: Any) -> None:
         raise InputError(f"config {name} = {value!r}: expected a finite number")
 
 
+def _at_least(name: str, value: int, minimum: int) -> None:
+    """Reject an integer below a minimum (a count, a number of frames or iterations)."""
+    if value < minimum:
+        raise InputError(f"config {name} = {value!r}: expected an integer >= {minimum}")
+
+
 def _one_of(name: str, value: str, options: tuple[str, ...]) -> None:
     """Reject a value outside a fixed set of options."""
     if value not in options:
@@ -210,14 +216,10 @@ class LwrConfig:
             raise InputError("config model.lwr.search.multipliers is empty: expected values > 0")
         for i, value in enumerate(self.search.multipliers):
             _positive(f"model.lwr.search.multipliers[{i}]", value)
-        if self.search.folds < 2:
-            raise InputError(
-                f"config model.lwr.search.folds = {self.search.folds!r}: expected >= 2")
+        _at_least("model.lwr.search.folds", self.search.folds, 2)
         _one_of("model.lwr.search.split", self.search.split, ("contiguous", "shuffled", "trials"))
         _one_of("model.lwr.search.rule", self.search.rule, ("one_standard_error", "best"))
-        if self.search.sweeps < 1:
-            raise InputError(
-                f"config model.lwr.search.sweeps = {self.search.sweeps!r}: expected >= 1")
+        _at_least("model.lwr.search.sweeps", self.search.sweeps, 1)
 
 
 @dataclass
@@ -230,10 +232,7 @@ class ModelConfig:
     lwr: LwrConfig = field(default_factory=LwrConfig)  # nonparametric
 
     def __post_init__(self) -> None:
-        if self.window_frames < 1:
-            raise InputError(
-                f"config model.window_frames = {self.window_frames!r}: expected an integer >= 1"
-            )
+        _at_least("model.window_frames", self.window_frames, 1)
         _one_of("model.kind", self.kind, ("parametric", "nonparametric"))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
         _positive("model.trial_smoothing", self.trial_smoothing)
@@ -272,10 +271,7 @@ class PlannerConfig:
     step_weight: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.knot_spacing_frames < 1:
-            raise InputError(
-                f"config planner.knot_spacing_frames = {self.knot_spacing_frames!r}: expected >= 1"
-            )
+        _at_least("planner.knot_spacing_frames", self.knot_spacing_frames, 1)
         for group in ("weights", "transition_weights"):
             for name, value in asdict(getattr(self, group)).items():
                 _non_negative(f"planner.{group}.{name}", value)
@@ -288,10 +284,7 @@ class PlannerConfig:
         _non_negative("planner.support.weight", self.support.weight)
         _non_negative("planner.step_weight", self.step_weight)
         _positive("planner.support.min_relative", self.support.min_relative)
-        if self.max_iterations < 1:
-            raise InputError(
-                f"config planner.max_iterations = {self.max_iterations!r}: expected >= 1"
-            )
+        _at_least("planner.max_iterations", self.max_iterations, 1)
 
 
 @dataclass
@@ -335,8 +328,7 @@ class TrialsConfig:
     max: int = 8
 
     def __post_init__(self) -> None:
-        if self.max < 1:
-            raise InputError(f"config trials.max = {self.max!r}: expected an integer >= 1")
+        _at_least("trials.max", self.max, 1)
 
 
 @dataclass
@@ -400,8 +392,7 @@ class Config:
     success: SuccessConfig = field(default_factory=SuccessConfig)
 
     def __post_init__(self) -> None:
-        if self.seed < 0:
-            raise InputError(f"config seed = {self.seed!r}: expected an integer >= 0")
+        _at_least("seed", self.seed, 0)
 
     def as_dict(self) -> dict[str, Any]:
         """The config as plain nested dicts (what summary.json and MLflow params carry)."""

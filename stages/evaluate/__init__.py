@@ -133,11 +133,6 @@ def stall_reasons(history: list[dict], settings: AdjustSettings) -> list[str]:
     return reasons
 
 
-def stalled(history: list[dict], settings: AdjustSettings) -> bool:
-    """Model-based learning stopped making progress (see `stall_reasons`)."""
-    return bool(stall_reasons(history, settings))
-
-
 def next_learner_state(
     state: LearnerState,
     trial: int,

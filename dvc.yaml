@@ -183,6 +183,7 @@ stages:
       - pipeline/job.py
       - pipeline/figures.py
       - pipeline/tracking.py
+      - pipeline/report.py
       - outputs/ingest/demonstration.npz
       - outputs/trials/1/evaluation.json
       - outputs/trials/2/evaluation.json
@@ -204,6 +205,8 @@ stages:
           cache: false
       - outputs/swingup.rrd:
           cache: false
+      - outputs/report:
+          cache: false
     metrics:
       - outputs/metrics.json:
           cache: false
@@ -213,6 +216,16 @@ plots:
       x: trial
       y: max_height
       title: Highest point reached per trial (0 hanging, 1 upright)
+  - task_parameters:
+      x: trial
+      y:
+        outputs/plots/learning.csv: [delta_theta, c]
+      title: Direct task-level learning per trial (Δθ rad, c)
+  - model_parameters:
+      x: trial
+      y:
+        outputs/plots/learning.csv: [alpha1, alpha2]
+      title: Eq. 1 parameters a1, a2 per trial (Table 1)
   - outputs/plots/theta.csv:
       x: t
       title: Pendulum angle (rad) against time, demonstration and trials

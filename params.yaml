@@ -12,6 +12,7 @@ robot:
     kp: 1500.0
     kv: 70.0
     lag_s: 0.015
+    force_limit_n: null
   pendulum:
     rod_length_m: 0.31
     rod_mass_kg: 0.05
@@ -19,6 +20,7 @@ robot:
     tip_radius_m: 0.02
     damping_nms: 0.003
     frictionloss_nm: 0.004
+    air_density_kg_m3: 0.0
   vision:
     delay_s: 0.12
     angle_noise_rad: 0.01
@@ -44,6 +46,7 @@ demo:
     balance_hand_noise_m_s2: 6.0
     angle_noise_rad: 0.01
     position_noise_m: 0.003
+    pump_accel_m_s2: null
 model:
   kind: parametric
   angle_at: mid_frame

@@ -46,7 +46,8 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [tracking.uri]  # a URI's slashes would nest the sweep's job folders
+        # A URI's slashes would nest the job folders; +sweep=NAME is the same for every job.
+        exclude_keys: [tracking.uri, sweep]
   run:
     dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

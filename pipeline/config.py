@@ -73,6 +73,7 @@ class ServoConfig:
     kp: float = 1500.0
     kv: float = 70.0
     lag_s: float = 0.015
+    force_limit_n: float | None = None
 
 
 @dataclass
@@ -83,6 +84,7 @@ class PendulumConfig:
     tip_radius_m: float = 0.02
     damping_nms: float = 0.003
     frictionloss_nm: float = 0.004
+    air_density_kg_m3: float = 0.0
 
     @property
     def effective_length_m(self) -> float:
@@ -132,9 +134,11 @@ class RobotConfig:
         for name in ("kp", "kv"):
             _positive(f"robot.servo.{name}", getattr(self.servo, name))
         _non_negative("robot.servo.lag_s", self.servo.lag_s)
+        if self.servo.force_limit_n is not None:
+            _positive("robot.servo.force_limit_n", self.servo.force_limit_n)
         for name in ("rod_length_m", "rod_mass_kg", "tip_radius_m"):
             _positive(f"robot.pendulum.{name}", getattr(self.pendulum, name))
-        for name in ("tip_mass_kg", "damping_nms", "frictionloss_nm"):
+        for name in ("tip_mass_kg", "damping_nms", "frictionloss_nm", "air_density_kg_m3"):
             _non_negative(f"robot.pendulum.{name}", getattr(self.pendulum, name))
         for name in ("delay_s", "angle_noise_rad", "position_noise_m"):
             _non_negative(f"robot.vision.{name}", getattr(self.vision, name))
@@ -154,6 +158,7 @@ class DemonstratorConfig:
     balance_hand_noise_m_s2: float = 6.0
     angle_noise_rad: float = 0.01
     position_noise_m: float = 0.003
+    pump_accel_m_s2: float | None = None
 
     def __post_init__(self) -> None:
         if self.pumps not in (1, 2):
@@ -163,6 +168,8 @@ class DemonstratorConfig:
         for name in ("balance_after_s", "balance_push_rad_s", "balance_hand_noise_m_s2",
                      "angle_noise_rad", "position_noise_m"):
             _non_negative(f"demo.demonstrator.{name}", getattr(self, name))
+        if self.pump_accel_m_s2 is not None:
+            _positive("demo.demonstrator.pump_accel_m_s2", self.pump_accel_m_s2)
 
 
 @dataclass

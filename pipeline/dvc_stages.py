@@ -57,9 +57,11 @@ def main(argv: list[str] | None = None) -> None:
         getattr(steps, args.stage)(config, OUTPUTS, args.trial)
     else:
         from pipeline.job import report
+        from pipeline.report import job_at, write_report
 
         steps.summarize(config, OUTPUTS, UNROLLED_TRIALS)
         report(config, OUTPUTS, UNROLLED_TRIALS)
+        write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)")
 
 
 def composed_params(overrides: list[str] | None = None) -> dict:

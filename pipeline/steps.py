@@ -89,7 +89,8 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if not d.path:
         rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
                                    human.balance_after_s, human.angle_noise_rad,
-                                   human.position_noise_m, rng_for(config, DEMO_SEED, 0))
+                                   human.position_noise_m, rng_for(config, DEMO_SEED, 0),
+                                   human.pump_accel_m_s2)
         _write_recording(swing_path, rec)
     if not d.balance_path:
         rec = demonstrate_balancing(human.balance_length_m, human.balance_data_s,

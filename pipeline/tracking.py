@@ -241,6 +241,9 @@ def _run(**start: Any) -> Iterator[Any]:
     _store_call(mlflow.end_run, "FINISHED")
 
 
+CHOICE_TAGS = ("model", "demo", "adjust", "robot", "seed")
+
+
 def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,
             job_dir: Path | None = None) -> str:
     """Log a job as one MLflow parent run with a nested run per trial; return the parent id.
@@ -282,8 +285,10 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         for trial in trials:
             k = trial["trial"]
             folder = job / "trials" / str(k)
-            child_tags = {"outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
-                          "trial": str(k)}
+            # The job's choices on every trial too, so the UI groups nested runs by them.
+            child_tags = {**{key: tags[key] for key in CHOICE_TAGS},
+                          "outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
+                          "trial": str(k), "stall_reasons": trial.get("stall_reasons") or ""}
             with _run(experiment_id=experiment_id, run_name=f"trial {k}",
                       nested=True, tags=child_tags) as child:
                 child_id = child.info.run_id

@@ -64,6 +64,9 @@ def _message(overrides: list[str]) -> str:
     ("model.trial_smoothing=0", "model.trial_smoothing"),
     ("model.after_plan_s=-1", "model.after_plan_s"),
     ("planner.step_weight=-1", "planner.step_weight"),
+    ("robot.servo.force_limit_n=0", "robot.servo.force_limit_n"),
+    ("robot.pendulum.air_density_kg_m3=-1", "robot.pendulum.air_density_kg_m3"),
+    ("demo.demonstrator.pump_accel_m_s2=0", "demo.demonstrator.pump_accel_m_s2"),
     ("+foo=1", "foo"),
 ])
 def test_impossible_value_names_the_field(override, field):

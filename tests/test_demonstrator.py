@@ -76,3 +76,26 @@ def test_another_seed_changes_the_noise_not_the_motion(config, clean_recording):
         assert abs(np.mean(angle_noise)) < 4 * human.angle_noise_rad / np.sqrt(rec.t.size)
     assert np.corrcoef(first.theta - clean_recording.theta,
                        second.theta - clean_recording.theta)[0, 1] < 0.3
+
+
+def test_two_pump_demo_pumps_twice_well_below_upright():
+    """conf/demo/two_pump: two pumps, the second peaking over 1 rad from upright (the hardest
+    two-pump swing-up all but enters the capture region there), then the rise to upright."""
+    from pipeline.config import compose
+
+    human = compose(["demo=two_pump"]).demo.demonstrator
+    solution = design_swing_up(human.pumps, human.length_m, human.hand_range_m,
+                               human.pump_accel_m_s2)
+    assert count_half_swings(solution.y[0]) == 2
+    theta = solution.y[0]
+    before_rise = theta[: int(np.argmin(theta)) + 1]  # up to the second pump's far turn
+    assert np.min(np.abs(np.r_[before_rise, before_rise + 2 * np.pi])) > 1.0
+    assert in_capture_region(solution.y[:, -1], 0.5, 3.0)
+
+
+def test_a_pumping_acceleration_that_cannot_give_the_pumps_is_refused():
+    """A given pump_accel that gives another number of pumps: one line naming the field."""
+    from pipeline.vocabulary import InputError
+
+    with pytest.raises(InputError, match="pump_accel_m_s2"):
+        design_swing_up(2, 0.18, 0.4, pump_accel=12.0)

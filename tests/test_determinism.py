@@ -118,6 +118,10 @@ def test_dvc_repro_matches_in_process(started, reference):
     outputs = root / "project" / "outputs"
     assert numbers(read_summary(outputs)) == numbers(reference)
     assert (outputs / "mlflow.db").exists()  # the report stage ran with tracking on
+    report = (outputs / "report" / "report.md").read_text()  # the same report as a sweep's
+    trials = reference["trials_to_success"]
+    assert f"| 1 | {int(trials is not None)} | {trials or '–'} |" in report
+    assert (outputs / "report" / "figure5_0.png").exists()
 
 
 def test_bytecode_in_stage_folders_leaves_the_dvc_pipeline_up_to_date(started):

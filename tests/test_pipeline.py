@@ -31,7 +31,8 @@ def test_hydra_initialize_composes_every_group_option():
     with initialize_config_dir(CONF, version_base="1.3"):
         for override in ("adjust=none", "adjust=delta_theta", "adjust=c", "tracking=off",
                          "tracking=server", "model=parametric", "model=nonparametric",
-                         "demo=one_pump", "robot=default"):
+                         "demo=one_pump", "demo=two_pump", "robot=default", "robot=drag",
+                         "robot=saturating"):
             config = validate(hydra_compose("config", overrides=[override]))
             assert config.trials.max == 8
 

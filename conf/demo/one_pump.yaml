@@ -15,3 +15,4 @@ demonstrator:
   balance_hand_noise_m_s2: 6.0  # std of the human hand's wavering (0.2-3 Hz), which excites the fit
   angle_noise_rad: 0.01
   position_noise_m: 0.003
+  pump_accel_m_s2: null  # null: as hard as one pump allows (the largest grid value)

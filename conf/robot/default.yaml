@@ -18,6 +18,7 @@ servo:
   kp: 1500.0
   kv: 70.0
   lag_s: 0.015
+  force_limit_n: null  # actuator force limit; null: twice what the acceleration limit needs
 pendulum:
   rod_length_m: 0.31
   rod_mass_kg: 0.05
@@ -25,6 +26,7 @@ pendulum:
   tip_radius_m: 0.02
   damping_nms: 0.003  # viscous joint damping [N m s]
   frictionloss_nm: 0.004  # dry friction [N m]
+  air_density_kg_m3: 0.0  # MuJoCo's fluid drag on the moving bodies (quadratic in speed); 0 off
 vision:
   delay_s: 0.12  # §3: event to response
   angle_noise_rad: 0.01

@@ -25,11 +25,12 @@ def robot_mjcf(robot: RobotConfig) -> str:
     """
     p, hand = robot.pendulum, robot.hand
     lag = robot.servo.lag_s
-    # The actuator's force limit: twice what the hand's own acceleration limit needs.
-    force = 2.0 * hand.mass_kg * hand.accel_limit_m_s2
+    # The actuator's force limit: by default twice what the hand's own acceleration limit needs.
+    force = robot.servo.force_limit_n or 2.0 * hand.mass_kg * hand.accel_limit_m_s2
     dynamics = f'dyntype="filter" dynprm="{lag}"' if lag > 0 else 'dyntype="none"'
     return f"""<mujoco model="swingup_robot">
-  <option timestep="{1.0 / robot.physics_hz!r}" integrator="implicitfast" gravity="0 0 -9.81"/>
+  <option timestep="{1.0 / robot.physics_hz!r}" integrator="implicitfast" gravity="0 0 -9.81"
+          density="{p.air_density_kg_m3!r}"/>
   <default><geom contype="0" conaffinity="0"/></default>
   <worldbody>
     <body name="hand" pos="0 0 1">

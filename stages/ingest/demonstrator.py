@@ -83,25 +83,29 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float, horizon: 
     )
 
 
-def design_swing_up(pumps: int, length: float, hand_range: float):
+def design_swing_up(pumps: int, length: float, hand_range: float,
+                    pump_accel: float | None = None):
     """The human's swing-up with `pumps` half swings before the final rise to theta = 0.
 
-    The human pumps as hard as needed and no harder: the largest pumping acceleration (from a
-    fixed grid, so the result is deterministic) that gives the asked number of pumps, ends
-    rising towards 0 from below, and keeps the hand within `hand_range`.
+    With `pump_accel` None the human pumps as hard as the asked number of pumps allows: the
+    largest pumping acceleration (from a fixed grid, so the result is deterministic) that gives
+    `pumps` pumps, ends rising towards 0 from below, and keeps the hand within `hand_range`.
+    A given `pump_accel` [m/s^2] is used as it is, and must give such a swing-up.
     """
     # At theta = -pi a positive hand acceleration swings the pendulum to theta < -pi: one pump
     # (one back-swing) starts that way, two pumps start the other way.
     kick_sign = 1.0 if pumps % 2 else -1.0
-    for accel_max in np.arange(16.0, 2.0, -0.25):
+    candidates = np.arange(16.0, 2.0, -0.25) if pump_accel is None else [pump_accel]
+    for accel_max in candidates:
         sol = energy_swing_up(length, float(accel_max), kick_sign)
         end = sol.y[:, -1]
         if (sol.status == 1 and abs(end[0]) < 1.0 and count_half_swings(sol.y[0]) == pumps
                 and np.abs(sol.y[2]).max() <= hand_range):
             return sol
+    pumping = "" if pump_accel is None else f" pumping at {pump_accel} m/s^2"
     raise InputError(
-        f"demo.demonstrator: no {pumps}-pump swing-up of a {length} m pendulum keeps the hand "
-        f"within {hand_range} m: change length_m or hand_range_m"
+        f"demo.demonstrator: no {pumps}-pump swing-up of a {length} m pendulum{pumping} keeps "
+        f"the hand within {hand_range} m: change length_m, hand_range_m or pump_accel_m_s2"
     )
 
 
@@ -130,9 +134,10 @@ def demonstrate_swing_up(
     angle_noise: float,
     position_noise: float,
     rng: np.random.Generator,
+    pump_accel: float | None = None,
 ) -> Recording:
     """A recorded human swing-up with `pumps` pumps, then `balance_after` s of balancing."""
-    swing = design_swing_up(pumps, length, hand_range)
+    swing = design_swing_up(pumps, length, hand_range, pump_accel)
     duration = swing.t[-1]
     gain = human_balance_gain(length)
     balance = _simulate(

@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import shutil
 import statistics
 import subprocess
@@ -80,6 +81,7 @@ class Configuration:
     label: str
     choices: dict
     jobs: list[Job]
+    differences: dict = field(default_factory=dict)  # settings that set this variant apart
 
     @property
     def max_trials(self) -> int:
@@ -152,12 +154,14 @@ def jobs_from_mlflow(experiment: str, uri: str, download_to: Path) -> list[Job]:
     if store is not None and not store.exists():  # MLflow would create an empty store
         raise InputError(f"{experiment}: neither a folder nor an MLflow experiment (no MLflow "
                          f"store at {store})")
+    os.environ.setdefault("MLFLOW_ENABLE_ARTIFACTS_PROGRESS_BAR", "false")  # a bar per file
     client = MlflowClient(tracking_uri=uri)
     found = client.get_experiment_by_name(experiment)
     if found is None or found.lifecycle_stage != "active":
         raise InputError(f"{experiment}: neither a folder nor an MLflow experiment in {uri}")
+    # Oldest first: where a config and seed ran twice, the newest run wins (see `group`).
     runs = client.search_runs([found.experiment_id], "attributes.status = 'FINISHED'",
-                              max_results=50000)
+                              max_results=50000, order_by=["attributes.start_time ASC"])
     jobs = []
     for run in runs:
         if "mlflow.parentRunId" in run.data.tags:
@@ -199,36 +203,48 @@ def load_jobs(source: str, uri: str | None, download_to: Path) -> list[Job]:
 
 
 def group(jobs: list[Job]) -> list[Configuration]:
-    """Jobs grouped by configuration (newest job per seed wins), in the paper's order."""
+    """Jobs grouped by configuration (newest job per seed wins), in the paper's order.
+
+    Jobs of the same choices whose other settings differ (a sweep over a setting, or runs of
+    older code in one MLflow experiment) are variants, named by the settings that differ.
+    """
     keys = sorted({k for j in jobs for k in j.flat if not k.startswith(IGNORED)})
 
     def value(job: Job, key: str) -> str:
         return json.dumps(job.flat.get(key), default=str)
 
-    # Settings that vary between jobs of the same choices (not those a choice brings along,
-    # such as adjust.initial with adjust=delta_theta) name configurations too.
     by_choices: dict[tuple, list[Job]] = {}
     for job in jobs:
         by_choices.setdefault(tuple(value(job, k) for k in CHOICES), []).append(job)
-    varying = [k for k in keys if k not in CHOICES
-               and any(len({value(j, k) for j in same}) > 1 for same in by_choices.values())]
-    groups: dict[tuple, dict[int, Job]] = {}
-    for job in jobs:
-        key = tuple(value(job, k) for k in (*CHOICES, *varying))
-        groups.setdefault(key, {})[job.seed] = job  # sorted paths / runs: a later one wins
     configurations = []
-    for key, by_seed in groups.items():
-        first = next(iter(by_seed.values()))
-        choices = {k: first.flat.get(k) for k in (*CHOICES, *varying)}
-        label = " ".join(f"{k.split('.')[0]}={choices[k]}" for k in CHOICES)
-        label += "".join(f" {k}={choices[k]}" for k in varying)
-        configurations.append(Configuration(key, label, choices,
-                                            [by_seed[s] for s in sorted(by_seed)]))
+    for choices_key, same in by_choices.items():
+        # Only what varies within these choices (not what a choice brings along, such as
+        # adjust.initial with adjust=delta_theta).
+        varying = [k for k in keys if k not in CHOICES and len({value(j, k) for j in same}) > 1]
+        variants: dict[tuple, dict[int, Job]] = {}
+        for job in same:  # sorted paths / oldest runs first: a later one wins
+            variants.setdefault(tuple(value(job, k) for k in varying), {})[job.seed] = job
+        for number, (variant_key, by_seed) in enumerate(variants.items(), start=1):
+            first = next(iter(by_seed.values()))
+            choices = {k: first.flat.get(k) for k in CHOICES}
+            differences = {k: first.flat.get(k) for k in varying}
+            label = " ".join(f"{k.split('.')[0]}={choices[k]}" for k in CHOICES)
+            if len(variants) > 1:
+                label += (" [" + ", ".join(f"{k}={_short(v)}" for k, v in differences.items())
+                          + "]" if len(varying) <= 2 else f" (variant {number})")
+            configurations.append(Configuration((choices_key, variant_key), label, choices,
+                                                [by_seed[s] for s in sorted(by_seed)],
+                                                differences if len(variants) > 1 else {}))
     configurations.sort(key=lambda c: (str(c.choices["demo.name"]), str(c.choices["robot.name"]),
                                        str(c.choices["model.kind"]),
-                                       ADJUST_ORDER.get(str(c.choices["adjust.strategy"]), 9),
-                                       c.key))
-    return configurations
+                                       ADJUST_ORDER.get(str(c.choices["adjust.strategy"]), 9)))
+    return configurations  # (a stable sort: variants in the order they first ran)
+
+
+def _short(value, width: int = 40) -> str:
+    """A setting's value for a label, cut to `width` characters."""
+    text = str(value)
+    return text if len(text) <= width else text[: width - 1] + "…"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -268,6 +284,9 @@ class Claim:
     paper: str
     select: dict
     measure: Callable[[Configuration], tuple[str, str]]  # (ours, difference)
+    # The choices that make a row: trial 1 (and the model fitted to it) does not depend on
+    # the adjustment, so those claims pool the adjustments' jobs of a seed.
+    rows_by: tuple[str, ...] = CHOICES
 
 
 def _success_measure(paper_trial: int | None) -> Callable[[Configuration], tuple[str, str]]:
@@ -277,7 +296,7 @@ def _success_measure(paper_trial: int | None) -> Callable[[Configuration], tuple
         outcomes = config.outcomes()
         ok = sum(v is not None for v in outcomes)
         middle = config.median()
-        ours = (f"median {_trials_text(None if middle is None else round(middle))}"
+        ours = (f"median {'–' if middle is None else format(middle, 'g')}"
                 f" (range {_range_text(outcomes)}), {ok}/{len(outcomes)} succeed by trial "
                 f"{config.max_trials}")
         if paper_trial is None:
@@ -323,7 +342,10 @@ def _halfway_measure(config: Configuration) -> tuple[str, str]:
     up = sum(bool(t["success"]) for t in seconds if t)
     ours = (f"highest point median {_median_text(heights, 2)} (range "
             f"{_range_text(heights, 2)}), {up}/{len(heights)} succeed on trial 2")
-    return ours, ""
+    if not heights:
+        return ours, ""
+    middle = statistics.median(heights)
+    return ours, f"median {abs(middle - 0.5):.2f} {'below' if middle < 0.5 else 'above'} half way"
 
 
 def _stall_measure(paper_trial: int) -> Callable[[Configuration], tuple[str, str]]:
@@ -349,15 +371,16 @@ def _stall_measure(paper_trial: int) -> Callable[[Configuration], tuple[str, str
 
 CLAIMS = (
     Claim("Imitation of the demonstrated hand motion fails (trial 1, Figures 5-6 dashed)",
-          "fails", {"demo.name": "one_pump"}, _imitation_measure),
+          "fails", {"demo.name": "one_pump"}, _imitation_measure, CHOICES[:2]),
     Claim("Imitation fails, two-pump demonstration", "fails", {"demo.name": "two_pump"},
-          _imitation_measure),
+          _imitation_measure, CHOICES[:2]),
     Claim("Eq. 1 fitted to trial 1, one-pump (§6.1)", "a1 = 0.0056, a2 = 0.5506",
-          {"demo.name": "one_pump", "model.kind": "parametric"}, _alpha_measure),
+          {"demo.name": "one_pump", "model.kind": "parametric"}, _alpha_measure, CHOICES[:3]),
     Claim("One-pump, parametric model: swing-up succeeds (Figure 5)", "trial 2",
           {"demo.name": "one_pump", "model.kind": "parametric"}, _success_measure(2)),
     Claim("One-pump, nonparametric: trial 2 gets part of the way (Figure 6)", "half way up",
-          {"demo.name": "one_pump", "model.kind": "nonparametric"}, _halfway_measure),
+          {"demo.name": "one_pump", "model.kind": "nonparametric"}, _halfway_measure,
+          CHOICES[:3]),
     Claim("One-pump, nonparametric model: swing-up succeeds (Figure 6)", "trial 3",
           {"demo.name": "one_pump", "model.kind": "nonparametric"}, _success_measure(3)),
     Claim("Two-pump, parametric, no adjustment: learning stalls (Figure 7, Table 1)",
@@ -398,6 +421,21 @@ def matching(configurations: list[Configuration], select: dict) -> list[Configur
             if all(c.jobs[0].flat.get(k) == v for k, v in select.items())]
 
 
+def pooled(configurations: list[Configuration], keys: tuple[str, ...]) -> list[Configuration]:
+    """Configurations merged where they agree on `keys`, one job per seed (the first)."""
+    merged: dict[tuple, Configuration] = {}
+    for c in configurations:
+        key = tuple(str(c.choices[k]) for k in keys)
+        if key not in merged:
+            label = " ".join(f"{k.split('.')[0]}={c.choices[k]}" for k in keys)
+            merged[key] = Configuration(key, label, {k: c.choices[k] for k in keys}, [])
+        seeds = {j.seed for j in merged[key].jobs}
+        merged[key].jobs += [j for j in c.jobs if j.seed not in seeds]
+    for c in merged.values():
+        c.jobs.sort(key=lambda j: j.seed)
+    return list(merged.values())
+
+
 # ---------------------------------------------------------------------------------------------
 # Writing
 
@@ -416,18 +454,29 @@ def success_table(configurations: list[Configuration]) -> str:
         outcomes = c.outcomes()
         middle = c.median()
         rows.append([c.label, str(len(c.jobs)), f"{sum(v is not None for v in outcomes)}",
-                     _trials_text(None if middle is None else round(middle)),
+                     "–" if middle is None else f"{middle:g}",
                      _range_text(outcomes),
                      " ".join(f"{j.seed}:{_trials_text(j.trials_to_success)}" for j in c.jobs)])
     return _table(["configuration", "seeds", "succeeded", "median", "range",
                    "trials to success per seed (–: none by trials.max)"], rows)
 
 
+def variants_text(configurations: list[Configuration]) -> list[str]:
+    """The settings of each numbered variant (configurations that differ in many settings)."""
+    numbered = [c for c in configurations if c.label.endswith(")") and c.differences]
+    if not numbered:
+        return []
+    rows = [[c.label, ", ".join(f"{k}={_short(v, 60)}" for k, v in c.differences.items())]
+            for c in numbered]
+    return ["Variants, and the settings that set them apart:",
+            _table(["configuration", "settings"], rows)]
+
+
 def claims_table(configurations: list[Configuration]) -> str:
     """The paper's results beside ours, one row per matching configuration."""
     rows = []
     for claim in CLAIMS:
-        found = matching(configurations, claim.select)
+        found = pooled(matching(configurations, claim.select), claim.rows_by)
         if not found:
             rows.append([claim.what, claim.paper, "not run", "", ""])
         for c in found:
@@ -468,7 +517,8 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
     from matplotlib.figure import Figure
 
     height = 1.2 + 0.42 * len(configurations)
-    fig = Figure(figsize=(9.5, height), layout="constrained")
+    label_inches = 0.065 * max(len(c.label) for c in configurations)  # at 8 pt
+    fig = Figure(figsize=(5.0 + label_inches, height), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.subplots()
     top = max(c.max_trials for c in configurations)
@@ -478,7 +528,7 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
         offsets = {}
         for v in values:
             offsets[v] = offsets.get(v, 0) + 1
-            ax.plot(v, row + 0.08 * (offsets[v] - 1) - 0.2, "o", ms=4,
+            ax.plot(v, row + 0.06 * (offsets[v] - 1) - 0.27, "o", ms=4,
                     color="tab:red" if v > top else "tab:blue")
         middle = c.median()
         if middle is not None:
@@ -529,6 +579,7 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
         "The trial on which the pendulum was first swung up and balanced, over the seeds run. "
         "The median counts a seed that never succeeded as later than any trial.",
         success_table(configurations),
+        *variants_text(configurations),
         "![Trials to success per configuration](trials_to_success.png)",
         "## The paper's results beside ours",
         claims_table(configurations),
@@ -541,7 +592,11 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
         parts += [text for _, text in tables]
     figures = []
     for name, what, select in FIGURES:
+        # One per robot: the first configuration in the paper's order (no adjustment first).
+        shown = {}
         for c in matching(configurations, select):
+            shown.setdefault(c.choices["robot.name"], c)
+        for c in shown.values():
             job = c.representative()
             if job.figure is None:
                 continue

@@ -59,8 +59,8 @@ def test_configurations_are_named_by_the_settings_that_vary():
                        None, "test") for d in (9.0, 10.0) for s in (0, 1)]
     configurations = report.group(jobs)
     assert len(configurations) == 2 and all(len(c.jobs) == 2 for c in configurations)
-    assert {c.label.split(" robot.pendulum.air_density_kg_m3=")[1] for c in configurations} == {
-        "9.0", "10.0"}
+    assert {c.label.split(" [")[1] for c in configurations} == {
+        "robot.pendulum.air_density_kg_m3=9.0]", "robot.pendulum.air_density_kg_m3=10.0]"}
 
 
 def test_paper_claims_state_the_difference():

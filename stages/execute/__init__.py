@@ -10,8 +10,10 @@ more than it can still brake to a stop inside its workspace (`braking_envelope`)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 
 from pipeline.config import RobotConfig
@@ -51,14 +53,16 @@ def braking_envelope(position: float, velocity: float, limit: float, accel_limit
         # Largest u keeping the furthest point of the motion towards +limit at or below it.
         coast = p + 0.5 * h * v - limit  # where the frame ends if it ends at rest, minus limit
         if coast <= 0.0:  # still moving out after the frame: its stopping point is the bound
-            v1 = 0.5 * (np.sqrt((a * h) ** 2 - 8.0 * a * coast) - a * h)
-            return float((v1 - v) / h)
+            v1 = 0.5 * (math.sqrt((a * h) ** 2 - 8.0 * a * coast) - a * h)
+            return (v1 - v) / h
         # It must turn within this frame (v > 0): its turning point p + v^2 / (2 |u|) bounds it.
-        return float(-v * v / (2.0 * max(limit - p, 1e-12)))
+        return -v * v / (2.0 * max(limit - p, 1e-12))
 
+    # Plain floats (math, min/max): this runs every frame, and numpy's scalar calls cost more
+    # than the arithmetic.
     upper = highest(position, velocity)
     lower = -highest(-position, -velocity)
-    return float(np.clip(lower, -a, a)), float(np.clip(upper, -a, a))
+    return float(min(max(lower, -a), a)), float(min(max(upper, -a), a))
 
 
 class HandServo:
@@ -79,19 +83,27 @@ class HandServo:
 
         Appends the true (theta, x) after every physics step to `seen` (what a camera could see).
         """
-        h = self.world.timestep
-        limit = self.world.workspace
-        for _ in range(self.world.substeps):
-            force = (self.mass * accel + self.kp * (self.position - self.world.hand_position())
-                     + self.kv * (self.velocity - self.world.hand_velocity()))
-            self.world.set_hand_force(force)
-            self.world.step()
-            self.position += h * self.velocity + 0.5 * h * h * accel
-            self.velocity += h * accel
-            if abs(self.position) > limit:
+        world = self.world
+        model, data = world.model, world.data
+        qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+        slider_q, slider_v, hinge_q, _, actuator = world.addresses()
+        # The loop reads MuJoCo's arrays directly and keeps the reference in locals: it runs
+        # every physics step, where method calls cost as much as the step itself.
+        h, limit, step = world.timestep, world.workspace, mujoco.mj_step
+        feed, kp, kv = self.mass * accel, self.kp, self.kv
+        half_h2, h_accel = 0.5 * h * h * accel, h * accel
+        position, velocity = self.position, self.velocity
+        for _ in range(world.substeps):
+            ctrl[actuator] = (feed + kp * (position - float(qpos[slider_q]))
+                              + kv * (velocity - float(qvel[slider_v])))
+            step(model, data)
+            position += h * velocity + half_h2
+            velocity += h_accel
+            if abs(position) > limit:
                 # The controller's own software limit: the reference never leaves the workspace.
-                self.position, self.velocity = float(np.clip(self.position, -limit, limit)), 0.0
-            seen.append((self.world.pendulum_angle(), self.world.hand_position()))
+                position, velocity = min(max(position, -limit), limit), 0.0
+            seen.append((float(qpos[hinge_q]), float(qpos[slider_q])))
+        self.position, self.velocity = position, velocity
 
 
 def execute(
@@ -136,11 +148,14 @@ def execute(
     switch = -1
     limit = world.workspace - 1e-3
 
+    # All frames' vision noise in one draw: the same numbers, in the same order, as one draw
+    # per frame.
+    noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m], (n_frames + 1, 2))
     for k in range(n_frames + 1):
         true_states[k] = world.state()
         at_limit[k] = abs(true_states[k, 2]) >= limit
-        noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m])
-        measured[k] = np.asarray(history[-1 - delay_steps]) + noise
+        measured[k] = history[-1 - delay_steps]
+        measured[k] += noise[k]
         estimator.update(t[k] - delay_steps * world.timestep, measured[k])
         estimated[k] = estimator.estimate(t[k])
         if k == n_frames:
@@ -160,12 +175,12 @@ def execute(
         lowest, highest = braking_envelope(servo.position, servo.velocity, world.workspace,
                                            accel_limit)
         u = min(max(float(u), lowest), highest)
-        commands.values[k] = u
+        commands.set(k, u)
         velocity_before = world.hand_velocity()
         servo.frame(u, history)
         hand_accel[k] = (world.hand_velocity() - velocity_before) / FRAME_DT
         if hand_motion is not commands:
-            hand_motion.values[k] = hand_accel[k]
+            hand_motion.set(k, hand_accel[k])
     return TrialRecord(
         t=t, true_states=true_states, measured_t=t - delay_steps * world.timestep,
         measured=measured, estimated=estimated, commanded=commands.values[:n_frames].copy(),

@@ -1,17 +1,26 @@
 """State estimation from delayed vision (§3): a Kalman filter that predicts over the delay.
 
-Vision reports (theta, x) at 60 Hz, each about `delay` old. An unscented Kalman filter
-(filterpy) with an idealised pendulum model, fixed during learning as in the paper, tracks the
-state at the measurement time; the estimate is then predicted forward over the delay with the
-hand accelerations already commanded, so the controller acts on the present state.
+Vision reports (theta, x) at 60 Hz, each about `delay` old. A Kalman filter with an idealised
+pendulum model, fixed during learning as in the paper, tracks the state at the measurement
+time; the estimate is then predicted forward over the delay with the hand accelerations
+already made, so the controller acts on the present state.
+
+The filter is written for this 4-state problem, in plain floats: the hand (x, x_dot) moves
+with the known hand acceleration whatever the pendulum does, and the pendulum's idealised
+dynamics depend on the hand only through that acceleration, so with block-diagonal process
+and measurement noise the covariance stays block-diagonal and the filter is exactly two
+2-state filters: an extended Kalman filter for (theta, theta_dot) and a linear one for
+(x, x_dot). filterpy's generic unscented filter on numpy arrays took most of a trial's time
+(about 0.13 of 0.15 s per trial, against 10 ms of physics); filterpy still gives the process
+noise (`Q_discrete_white_noise`).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
-from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter
-from scipy.linalg import block_diag
 
 from pipeline.vocabulary import FRAME_DT, GRAVITY
 
@@ -24,30 +33,75 @@ class CommandHistory:
     def __init__(self, n_frames: int) -> None:
         """Room for `n_frames` commands."""
         self.values = np.zeros(n_frames + 1)
+        self._floats = [0.0] * (n_frames + 1)  # the same, for the filter's per-substep reads
+
+    def set(self, frame: int, value: float) -> None:
+        """Record the command of one frame."""
+        self.values[frame] = value
+        self._floats[frame] = float(value)
 
     def at(self, t: float) -> float:
         """The command acting at time t (piecewise constant over frames)."""
-        frame = int(np.floor(t / FRAME_DT + 1e-9))
-        return float(self.values[frame]) if 0 <= frame < self.values.size else 0.0
+        frame = math.floor(t / FRAME_DT + 1e-9)
+        return self._floats[frame] if 0 <= frame < len(self._floats) else 0.0
+
+
+def _integrate(state: tuple[float, float, float, float], t0: float, t1: float, length: float,
+               commands: CommandHistory, jacobian: bool = False):
+    """The idealised pendulum on the moving hand from t0 to t1 (symplectic Euler, 1/300 s).
+
+    Returns the state and, with `jacobian`, d (theta, theta_dot)(t1) / d (theta, theta_dot)(t0)
+    as (a, b, c, d) of the 2x2 matrix [[a, b], [c, d]]. The command of each substep is that of
+    the frame holding its midpoint (as `CommandHistory.at`), looked up once per frame: this
+    loop runs some 40 substeps per 60 Hz frame and is most of the filter's time.
+    """
+    n = max(0, int(round((t1 - t0) / FRAME_DT * SUBSTEPS_PER_FRAME)))
+    h = FRAME_DT / SUBSTEPS_PER_FRAME
+    theta, theta_dot, x, x_dot = state
+    a, b, c, d = 1.0, 0.0, 0.0, 1.0
+    if n == 0:
+        return (theta, theta_dot, x, x_dot), (a, b, c, d)
+    sin, cos, ceil = math.sin, math.cos, math.ceil
+    floats = commands._floats
+    per = SUBSTEPS_PER_FRAME
+    first = t0 / FRAME_DT + 1e-9  # substep i acts in frame floor(first + (i + 0.5) / per)
+    h_g = h * GRAVITY / length
+    for frame in range(math.floor(first + 0.5 / per), math.floor(first + (n - 0.5) / per) + 1):
+        # The substeps whose midpoint lies in this frame: constant command u.
+        steps = min(n, ceil(per * (frame + 1 - first) - 0.5)) - max(0, ceil(per * (frame - first)
+                                                                         - 0.5))
+        u = floats[frame] if 0 <= frame < len(floats) else 0.0
+        h_u = h * u / length
+        for _ in range(steps):
+            s, co = sin(theta), cos(theta)
+            if jacobian:
+                # One step: theta_dot' = theta_dot + h k, theta' = theta + h theta_dot', with
+                # h k' = slope; its matrix [[1 + h slope, h], [slope, 1]] times the product.
+                slope = h_g * co - h_u * s
+                a, b, c, d = (a + h * (c + slope * a), b + h * (d + slope * b),
+                              c + slope * a, d + slope * b)
+            theta_dot += h_g * s + h_u * co
+            theta += h * theta_dot
+        # The hand over those substeps, in closed form (constant acceleration).
+        span = steps * h
+        x += span * x_dot + 0.5 * span * span * u
+        x_dot += span * u
+    return (theta, theta_dot, x, x_dot), (a, b, c, d)
 
 
 def ideal_propagate(state: np.ndarray, t0: float, t1: float, length: float,
                     commands: CommandHistory) -> np.ndarray:
     """Integrate the idealised pendulum on the commanded hand from t0 to t1 (symplectic Euler)."""
-    n = max(0, int(round((t1 - t0) / FRAME_DT * SUBSTEPS_PER_FRAME)))
-    h = FRAME_DT / SUBSTEPS_PER_FRAME
-    theta, theta_dot, x, x_dot = state
-    for i in range(n):
-        u = commands.at(t0 + (i + 0.5) * h)
-        theta_dot += h * (GRAVITY * np.sin(theta) + u * np.cos(theta)) / length
-        theta += h * theta_dot
-        x += h * x_dot + 0.5 * h * h * u
-        x_dot += h * u
-    return np.array([theta, theta_dot, x, x_dot])
+    moved, _ = _integrate(tuple(float(v) for v in state), t0, t1, length, commands)
+    return np.array(moved)
 
 
 class DelayedVisionEstimator:
-    """UKF on delayed (theta, x) measurements with forward prediction over the delay."""
+    """Kalman filter on delayed (theta, x) measurements with forward prediction over the delay.
+
+    The pendulum's covariance is (p_tt, p_td, p_dd) over (theta, theta_dot), the hand's
+    (q_xx, q_xv, q_vv) over (x, x_dot): the two blocks of the 4x4 covariance (see the module).
+    """
 
     def __init__(self, start: np.ndarray, length: float, delay: float, angle_noise: float,
                  position_noise: float, angular_accel_noise: float, accel_noise: float,
@@ -55,34 +109,71 @@ class DelayedVisionEstimator:
         """Start from a known state (the pendulum hanging at rest before the trial)."""
         self.length, self.delay, self.commands = length, delay, commands
         self.predict_forward = predict_forward
-        points = MerweScaledSigmaPoints(4, alpha=0.3, beta=2.0, kappa=0.0)
-        self.ukf = UnscentedKalmanFilter(
-            dim_x=4, dim_z=2, dt=FRAME_DT, hx=lambda s: s[[0, 2]],
-            fx=lambda s, dt, t0: ideal_propagate(s, t0, t0 + dt, length, commands),
-            points=points,
-        )
-        self.ukf.x = np.asarray(start, dtype=float).copy()
-        self.ukf.P = np.diag([1e-4, 1e-3, 1e-6, 1e-5])
-        self.ukf.Q = block_diag(
-            Q_discrete_white_noise(2, dt=FRAME_DT, var=angular_accel_noise**2),
-            Q_discrete_white_noise(2, dt=FRAME_DT, var=accel_noise**2),
-        )
-        self.ukf.R = np.diag([max(angle_noise, 1e-4) ** 2, max(position_noise, 1e-5) ** 2])
+        self.state = tuple(float(v) for v in start)
+        self.pendulum_cov = (1e-4, 0.0, 1e-3)
+        self.hand_cov = (1e-6, 0.0, 1e-5)
+        q_pendulum = Q_discrete_white_noise(2, dt=FRAME_DT, var=angular_accel_noise**2)
+        q_hand = Q_discrete_white_noise(2, dt=FRAME_DT, var=accel_noise**2)
+        self.pendulum_noise = (q_pendulum[0, 0], q_pendulum[0, 1], q_pendulum[1, 1])
+        self.hand_noise = (q_hand[0, 0], q_hand[0, 1], q_hand[1, 1])
+        self.angle_var = max(angle_noise, 1e-4) ** 2
+        self.position_var = max(position_noise, 1e-5) ** 2
         self.filter_time = -delay  # the filter's state is at this time (the latest measurement)
 
+    @property
+    def x(self) -> np.ndarray:
+        """The filter's state (theta, theta_dot, x, x_dot) at `filter_time`."""
+        return np.array(self.state)
+
+    @property
+    def P(self) -> np.ndarray:  # noqa: N802 (the usual name of a Kalman covariance)
+        """The filter's 4x4 covariance at `filter_time` (block-diagonal)."""
+        (ptt, ptd, pdd), (qxx, qxv, qvv) = self.pendulum_cov, self.hand_cov
+        return np.array([[ptt, ptd, 0, 0], [ptd, pdd, 0, 0], [0, 0, qxx, qxv], [0, 0, qxv, qvv]])
+
+    def predict(self, dt: float) -> None:
+        """Time update over dt: the state by the idealised model, P <- F P F^T + Q."""
+        self.state, (a, b, c, d) = _integrate(self.state, self.filter_time,
+                                              self.filter_time + dt, self.length,
+                                              self.commands, jacobian=True)
+        ptt, ptd, pdd = self.pendulum_cov
+        # F P (rows of F times P), then times F^T; Q is added per block.
+        r00, r01 = a * ptt + b * ptd, a * ptd + b * pdd
+        r10, r11 = c * ptt + d * ptd, c * ptd + d * pdd
+        nt, ntd, nd = self.pendulum_noise
+        self.pendulum_cov = (r00 * a + r01 * b + nt, r00 * c + r01 * d + ntd,
+                             r10 * c + r11 * d + nd)
+        qxx, qxv, qvv = self.hand_cov
+        mt, mtv, mv = self.hand_noise
+        self.hand_cov = (qxx + 2 * dt * qxv + dt * dt * qvv + mt, qxv + dt * qvv + mtv, qvv + mv)
+
     def update(self, measured_at: float, measurement: np.ndarray) -> None:
-        """Fold in one vision measurement taken at `measured_at`."""
+        """Fold in one vision measurement (theta, x) taken at `measured_at`."""
         dt = measured_at - self.filter_time
         if dt > 0:
-            self.ukf.predict(dt=dt, t0=self.filter_time)
+            self.predict(dt)
+        theta, theta_dot, x, x_dot = self.state
+        angle, position = float(measurement[0]), float(measurement[1])
         # Angles are unwrapped: take the measurement branch nearest the prediction.
-        z = np.array(measurement, dtype=float)
-        z[0] += 2 * np.pi * np.round((self.ukf.x[0] - z[0]) / (2 * np.pi))
-        self.ukf.update(z)
+        angle += 2 * math.pi * round((theta - angle) / (2 * math.pi))
+        ptt, ptd, pdd = self.pendulum_cov
+        s = ptt + self.angle_var
+        k0, k1 = ptt / s, ptd / s
+        innovation = angle - theta
+        theta, theta_dot = theta + k0 * innovation, theta_dot + k1 * innovation
+        self.pendulum_cov = (ptt - k0 * ptt, ptd - k0 * ptd, pdd - k1 * ptd)
+        qxx, qxv, qvv = self.hand_cov
+        s = qxx + self.position_var
+        g0, g1 = qxx / s, qxv / s
+        innovation = position - x
+        x, x_dot = x + g0 * innovation, x_dot + g1 * innovation
+        self.hand_cov = (qxx - g0 * qxx, qxv - g0 * qxv, qvv - g1 * qxv)
+        self.state = (theta, theta_dot, x, x_dot)
         self.filter_time = measured_at
 
     def estimate(self, now: float) -> np.ndarray:
         """The state at `now`: predicted forward over the delay, or the delayed estimate."""
         if not self.predict_forward:
-            return self.ukf.x.copy()
-        return ideal_propagate(self.ukf.x, self.filter_time, now, self.length, self.commands)
+            return np.array(self.state)
+        moved, _ = _integrate(self.state, self.filter_time, now, self.length, self.commands)
+        return np.array(moved)

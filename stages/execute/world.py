@@ -88,6 +88,12 @@ class World:
         self.workspace = float(model.jnt_range[ids[SLIDER]][1])
         self.substeps = int(round(FRAME_DT / model.opt.timestep))
 
+    def addresses(self) -> tuple[int, int, int, int, int]:
+        """Indices into qpos, qvel and ctrl for code that reads them every physics step:
+        (slider qpos, slider qvel, hinge qpos, hinge qvel, hand actuator)."""
+        return (int(self._slider_q), int(self._slider_v), int(self._hinge_q),
+                int(self._hinge_v), int(self._actuator))
+
     def reset(self, theta: float = -np.pi) -> None:
         """Pendulum hanging at rest, hand at the centre."""
         mujoco.mj_resetData(self.model, self.data)

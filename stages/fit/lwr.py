@@ -23,6 +23,8 @@ from sklearn.model_selection import GridSearchCV, GroupKFold, KFold
 
 from pipeline.vocabulary import InputError
 
+BRUTE_FORCE_POINTS = 1000  # up to this many stored points, no KD-tree (see `_neighbours`)
+
 
 @dataclass(frozen=True)
 class LocalFit:
@@ -107,11 +109,24 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         self.used_ = np.flatnonzero(np.isfinite(self.bandwidths_))
         self.angular_ = np.isin(self.used_, self.periodic)
         self.affine_ = self.affine_in is not None and self.affine_in in self.used_
+        if self.affine_:
+            self.control_ = int(np.flatnonzero(self.used_ == self.affine_in)[0])
+            others = np.flatnonzero(~self.angular_)
+            self.others_ = others[others != self.control_]
         self.tree_ = cKDTree(self._embed(X))
         return self
 
     def _neighbours(self, queries: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Padded neighbour indices (Q, K) within the cutoff and their validity mask."""
+        """Padded neighbour indices (Q, K) within the cutoff and their validity mask.
+
+        A database of at most BRUTE_FORCE_POINTS offers all its points to every query (the
+        cutoff is applied exactly afterwards either way): below that, a KD-tree query costs
+        more than the distances it saves (the planner asks one query at a time).
+        """
+        if self.X_.shape[0] <= BRUTE_FORCE_POINTS:
+            shape = (queries.shape[0], self.X_.shape[0])
+            return (np.broadcast_to(np.arange(shape[1]), shape),
+                    np.ones(shape, dtype=bool))
         found = self.tree_.query_ball_point(self._embed(queries), self.cutoff, return_sorted=False)
         if queries.shape[0] == 1:
             found = [found[0]]
@@ -150,7 +165,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         diff = stored - at
         diff[..., angular] = wrapped(diff[..., angular])
         z = diff / h
-        distance2 = np.einsum("qkd,qkd->qk", z, z)
+        distance2 = (z * z).sum(axis=2)
         mask &= distance2 <= self.cutoff**2
         w = np.where(mask, np.exp(-0.5 * distance2), 0.0)
         a_h = h[angular]
@@ -161,14 +176,14 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
             # Products of the centred control with the other local features: the local model
             # is affine in the control, y ~ f(s) + g(s) u, with g varying across the kernel
             # as well (a hand's effect on the pendulum changes with its angle).
-            control = int(np.flatnonzero(used == self.affine_in)[0])
-            others = np.flatnonzero(~angular)
-            others = others[others != control]
-            u = z[..., control:control + 1]
-            features += [u * z[..., others], u * features[2], u * features[3]]
+            u = z[..., self.control_:self.control_ + 1]
+            features += [u * z[..., self.others_], u * features[2], u * features[3]]
         design = np.concatenate(features, axis=2)
         y = self.y_[index]
-        normal = np.einsum("qk,qki,qkj->qij", w, design, design)
+        # Batched matrix products rather than einsum: these small per-query systems are where
+        # the planner's rollouts and the cross-validation spend their time.
+        weighted_t = (design * w[..., None]).transpose(0, 2, 1)
+        normal = weighted_t @ design
         # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
         # (no weight) predicts 0 instead of failing.
         regulariser = np.full(design.shape[2], self.ridge)
@@ -176,13 +191,14 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         normal += np.diag(regulariser)
         # One solve for the fit (rhs) and for A^-1 e0 (the weights' effect on the prediction).
         rhs = np.zeros(normal.shape[:2] + (2,))
-        rhs[..., 0] = np.einsum("qk,qki,qk->qi", w, design, y)
+        rhs[..., 0] = (weighted_t @ y[..., None])[..., 0]
         rhs[:, 0, 1] = 1.0
         solved = np.linalg.solve(normal, rhs)
-        beta, v = solved[..., 0], solved[..., 1]
-        residual = y - np.einsum("qki,qi->qk", design, beta)
-        s = np.einsum("qki,qi->qk", design, v)
-        moving = np.einsum("qk,qkd->qd", w * residual * s, z) / h
+        beta = solved[..., 0]
+        fitted_and_s = design @ solved  # (Q, K, 2): the fit at each point, and s_i
+        residual = y - fitted_and_s[..., 0]
+        s = fitted_and_s[..., 1]
+        moving = ((w * residual * s)[:, None, :] @ z)[:, 0, :] / h
         n_linear, n_angular = int((~angular).sum()), int(angular.sum())
         slope = np.empty((len(queries), used.size))
         slope[:, ~angular] = beta[:, 1:1 + n_linear] / h[~angular]
@@ -194,7 +210,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         gradient[:, used] = slope + moving
         support = w.sum(axis=1)
         support_gradient = np.zeros(queries.shape)
-        support_gradient[:, used] = np.einsum("qk,qkd->qd", w, z) / h
+        support_gradient[:, used] = (w[:, None, :] @ z)[:, 0, :] / h
         return LocalFit(value=beta[:, 0], gradient=gradient, support=support,
                         support_gradient=support_gradient)
 

@@ -9,11 +9,13 @@ exact Jacobian from forward sensitivities through the rollout. Trial 1 imitates 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import make_interp_spline
+from scipy.linalg import solve_banded
 from scipy.optimize import least_squares
 
 from pipeline.task import Eq6Weights, in_capture_region
@@ -70,14 +72,13 @@ def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
     a1, a2 = model.alpha1, model.alpha2
     lead = 0.5 * FRAME_DT if model.angle_at == "mid_frame" else 0.0
 
-    def predict(state: np.ndarray, u: float) -> StepPrediction:
+    def predict(state: tuple[float, ...], u: float) -> StepPrediction:
         theta_dot = state[1]
         theta = state[0] + lead * theta_dot
-        s, c = np.sin(theta), np.cos(theta)
+        s, c = math.sin(theta), math.cos(theta)
         value = (1 - a1) * theta_dot + a2 * (s + u * c / GRAVITY)
         d_theta = a2 * (c - u * s / GRAVITY)
-        grad = np.array([d_theta, 1 - a1 + lead * d_theta, 0.0, 0.0, a2 * c / GRAVITY])
-        return value, grad, None, None
+        return value, (d_theta, 1 - a1 + lead * d_theta, 0.0, 0.0, a2 * c / GRAVITY), None, None
 
     return predict
 
@@ -133,43 +134,65 @@ def rollout(predict: ThetaDotModel, start: np.ndarray, accel: np.ndarray,
 
     The model gives theta_dot[k+1]; theta follows by the trapezoidal rule (velocities are
     estimated at the sample instants) and the hand moves with constant acceleration per frame.
-    `accel_jacobian` (N, P) is d u / d parameters; the sensitivities are propagated forward.
+    `accel_jacobian` (N, P) is d u / d parameters; the sensitivities are the forward ones of
+    the rollout (see `sensitivities`). The loop itself runs on plain floats: it is sequential,
+    and numpy's per-call overhead on 4-vectors cost more than the arithmetic.
     """
     n = accel.size
-    states = np.empty((n + 1, 4))
-    states[0] = start
-    sens = support = support_jac = None
-    if accel_jacobian is not None:
-        sens = np.zeros((n + 1, 4, accel_jacobian.shape[1]))
-        support_jac = np.zeros((n, accel_jacobian.shape[1]))
     h = FRAME_DT
-    a = np.zeros((4, 4))
-    a[2, 2], a[2, 3], a[3, 3] = 1.0, h, 1.0
-    for k in range(n):
-        s, u = states[k], accel[k]
-        theta_dot_next, grad, weight, weight_grad = predict(s, u)
-        states[k + 1] = (
-            s[0] + 0.5 * h * (s[1] + theta_dot_next),
-            theta_dot_next,
-            s[2] + h * s[3] + 0.5 * h * h * u,
-            s[3] + h * u,
-        )
+    states = [tuple(float(v) for v in start)]
+    grads = np.empty((n, 5))
+    support = support_grads = None
+    theta, theta_dot, x, x_dot = states[0]
+    for k, u in enumerate(accel.tolist()):
+        theta_dot_next, grads[k], weight, weight_grad = predict((theta, theta_dot, x, x_dot), u)
+        theta, theta_dot, x, x_dot = (theta + 0.5 * h * (theta_dot + theta_dot_next),
+                                      theta_dot_next, x + h * x_dot + 0.5 * h * h * u,
+                                      x_dot + h * u)
+        states.append((theta, theta_dot, x, x_dot))
         if weight is not None:
             if support is None:
-                support = np.empty(n)
-            support[k] = weight
-        if sens is not None:
-            a[1] = grad[:4]
-            a[0] = 0.5 * h * grad[:4]
-            a[0, 0] += 1.0
-            a[0, 1] += 0.5 * h
-            b = np.array([0.5 * h * grad[4], grad[4], 0.5 * h * h, h])
-            sens[k + 1] = a @ sens[k] + np.outer(b, accel_jacobian[k])
-            if weight_grad is not None:
-                support_jac[k] = weight_grad[:4] @ sens[k] + weight_grad[4] * accel_jacobian[k]
-    if support is None:
-        support_jac = None
-    return Rollout(states, sens, support, support_jac)
+                support, support_grads = np.empty(n), np.empty((n, 5))
+            support[k], support_grads[k] = weight, weight_grad
+    if accel_jacobian is None:
+        return Rollout(np.array(states), None, support, None)
+    sens = sensitivities(grads, accel_jacobian)
+    support_jac = None
+    if support is not None:
+        support_jac = (np.einsum("kd,kdp->kp", support_grads[:, :4], sens[:-1])
+                       + support_grads[:, 4:] * accel_jacobian)
+    return Rollout(np.array(states), sens, support, support_jac)
+
+
+def sensitivities(grads: np.ndarray, accel_jacobian: np.ndarray) -> np.ndarray:
+    """d states[0..N] / d parameters (N+1, 4, P) of a rollout, from the model's gradients.
+
+    The hand's rows are sums of the accelerations' Jacobian. The pendulum's obey the rollout's
+    linearisation, theta_dot'[k+1] = g . (theta', theta_dot', x', x_dot')[k] + g_u u'[k] and
+    theta'[k+1] = theta'[k] + h/2 (theta_dot'[k] + theta_dot'[k+1]): a lower-triangular banded
+    linear system in (theta_dot'[1], theta'[1], theta_dot'[2], ...), solved for all parameters
+    at once (scipy.linalg.solve_banded) instead of one small matrix product per frame.
+    """
+    n, p = accel_jacobian.shape
+    h = FRAME_DT
+    sens = np.zeros((n + 1, 4, p))
+    sens[1:, 3] = h * np.cumsum(accel_jacobian, axis=0)
+    sens[1:, 2] = np.cumsum(h * sens[:-1, 3] + 0.5 * h * h * accel_jacobian, axis=0)
+    rhs = np.zeros((2 * n, p))
+    rhs[0::2] = (grads[:, 2:3] * sens[:-1, 2] + grads[:, 3:4] * sens[:-1, 3]
+                 + grads[:, 4:5] * accel_jacobian)
+    # Banded storage of the lower-triangular matrix: band[i - j, j] = A[i, j].
+    band = np.zeros((4, 2 * n))
+    band[0] = 1.0
+    band[1, 0::2] = -0.5 * h  # theta[k+1] on theta_dot[k+1]
+    band[1, 1:-1:2] = -grads[1:, 0]  # theta_dot[k+1] on theta[k]
+    band[2, 0:-2:2] = -grads[1:, 1]  # theta_dot[k+1] on theta_dot[k]
+    band[2, 1:-1:2] = -1.0  # theta[k+1] on theta[k]
+    band[3, 0:-2:2] = -0.5 * h  # theta[k+1] on theta_dot[k]
+    solved = solve_banded((3, 0), band, rhs, check_finite=False)
+    sens[1:, 1] = solved[0::2]
+    sens[1:, 0] = solved[1::2]
+    return sens
 
 
 def support_residuals(run: Rollout, support: DataSupport) -> tuple[np.ndarray, np.ndarray]:
@@ -267,16 +290,34 @@ def optimise_knots(
     return result.x, float(2 * result.cost), int(result.nfev)
 
 
-def plan_swing_up(
+@dataclass(frozen=True)
+class PlanProblem:
+    """Eq. 6 least squares on the spline knots, as `plan_swing_up` solves it.
+
+    `residuals_and_jacobian(q)` gives the residuals whose squared sum is the cost at knots q
+    and their exact Jacobian; `seed` is the demonstration's hand motion as knots; `basis` maps
+    knots to per-frame accelerations; `bound` is the knots' box (the acceleration limit).
+    """
+
+    predict: ThetaDotModel
+    start: np.ndarray
+    basis: np.ndarray
+    seed: np.ndarray
+    bound: float
+    residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+    def cost(self, knots: np.ndarray) -> float:
+        """The cost at `knots` (the squared sum of the residuals)."""
+        residuals = self.residuals_and_jacobian(np.asarray(knots, dtype=float))[0]
+        return float(residuals @ residuals)
+
+
+def plan_problem(
     model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
     settings: PlannerSettings, rows: np.ndarray | None = None,
     last_accel: np.ndarray | None = None,
-) -> Plan:
-    """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo.
-
-    `rows` is the training database a nonparametric model answers its queries from;
-    `last_accel` the hand motion of the last trial, for the step trust region.
-    """
+) -> PlanProblem:
+    """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots."""
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
     _, basis = knot_basis(n, settings.knot_spacing_frames)
@@ -314,11 +355,27 @@ def plan_swing_up(
             jacobian.append(step_scale * basis)
         return np.concatenate(residuals), np.vstack(jacobian)
 
-    knots, cost, iterations = optimise_knots(residuals_and_jacobian, seed,
+    return PlanProblem(predict=predict, start=np.asarray(start, dtype=float), basis=basis,
+                       seed=seed, bound=settings.accel_limit,
+                       residuals_and_jacobian=residuals_and_jacobian)
+
+
+def plan_swing_up(
+    model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
+    settings: PlannerSettings, rows: np.ndarray | None = None,
+    last_accel: np.ndarray | None = None,
+) -> Plan:
+    """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo.
+
+    `rows` is the training database a nonparametric model answers its queries from;
+    `last_accel` the hand motion of the last trial, for the step trust region.
+    """
+    problem = plan_problem(model, target, demo, start, settings, rows, last_accel)
+    knots, cost, iterations = optimise_knots(problem.residuals_and_jacobian, problem.seed,
                                              settings.accel_limit, settings.max_iterations)
     # The knots are bounded, the cubic spline between them can overshoot: never plan beyond it.
-    accel = np.clip(basis @ knots, -settings.accel_limit, settings.accel_limit)
-    states = rollout(predict, start, accel).states
+    accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)
+    states = rollout(problem.predict, problem.start, accel).states
     return Plan(
         kind="planned", accel=accel, states=states, target=target, knots=knots, cost=cost,
         iterations=iterations,

@@ -1,0 +1,498 @@
+"""`python -m pipeline.bench`: the speed of planning, simulation and whole jobs, side by side.
+
+The yardsticks are what a user would otherwise reach for, measured in the same process on the
+same problem: CasADi with IPOPT (multiple shooting, exact AD Hessians) for the plan, and bare
+`mujoco.mj_step` for the simulation. Timings are medians over repeats after a warm-up. Writes
+`outputs/bench.json` (or `--output`) and prints a table. CasADi is a benchmark-only extra:
+`pip install -e '.[bench]'`.
+
+    python -m pipeline.bench            # about 3 minutes on 2 cores
+    python -m pipeline.bench --quick    # fewer repeats, smaller growth runs, a short sweep
+
+The plan problems are real ones: trial 1 (imitation) runs through the pipeline's own steps,
+and the bench times the planning of trial 2 on the model fitted to it. IPOPT solves the
+identical problem: the same Eq. 1 model, Eq. 6 residuals (state, transition, effort and
+workspace terms), horizon, knot parameterisation of the hand acceleration, bounds and seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+
+import numpy as np
+
+from pipeline.config import PROJECT_ROOT, Config, compose
+from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Target, TaskModel
+
+MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
+                  "pip install -e '.[bench]'")
+SWEEP = ["model=parametric,nonparametric", "demo=one_pump,two_pump", "adjust=delta_theta,c"]
+STAGE_MODULES = ("pipeline.dvc_stages", "pipeline.run", "stages.ingest", "stages.fit",
+                 "stages.plan", "stages.execute", "stages.evaluate")
+START = np.array([-np.pi, 0.0, 0.0, 0.0])
+
+
+def timed(call: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[float, object]:
+    """Median wall time (s) of `call` over `repeats` runs after `warmup` runs, and its result."""
+    result = None
+    for _ in range(warmup):
+        result = call()
+    times = []
+    for _ in range(repeats):
+        begin = time.perf_counter()
+        result = call()
+        times.append(time.perf_counter() - begin)
+    return statistics.median(times), result
+
+
+# ---------------------------------------------------------------------------------------------
+# The planning problems
+
+
+@dataclass(frozen=True)
+class PlanningCase:
+    """Trial 2's planning problem after a real trial 1: config, model, target, data."""
+
+    config: Config
+    job: Path
+    demo: Demonstration
+    target: Target
+    model: TaskModel
+    rows: np.ndarray
+    last_accel: np.ndarray
+
+
+def planning_case(overrides: list[str], work: Path) -> PlanningCase:
+    """Run trial 1 (imitation) with the pipeline's steps, fit trial 2's model; its problem."""
+    from pipeline import io, steps
+    from stages.plan import adjusted_target
+
+    config = compose(["tracking=off", *overrides])
+    job = work / "_".join(o.replace("=", "-") for o in overrides)
+    swing, balance = steps.demonstrate(config, job)
+    steps.ingest(config, job, swing, balance)
+    for stage in (steps.fit, steps.plan, steps.execute, steps.evaluate):
+        stage(config, job, 1)
+    steps.fit(config, job, 2)
+    demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
+    learner = io.load_learner(steps.trial_dir(job, 1) / "learner.json")
+    last = demo.swing_accel if learner.last_plan is None else np.array(learner.last_plan)
+    return PlanningCase(
+        config=config, job=job, demo=demo,
+        target=adjusted_target(demo, learner.delta_theta, learner.c),
+        model=io.load_model(steps.trial_dir(job, 2) / "model.json"),
+        rows=io.read_npz(steps.trial_dir(job, 1) / "database.npz")["rows"], last_accel=last,
+    )
+
+
+def our_plan(case: PlanningCase, target: Target | None = None,
+             demo: Demonstration | None = None):
+    """The pipeline's planner on the case (optionally another target and demonstration)."""
+    from pipeline.steps import planner_settings
+    from stages.plan import plan_swing_up
+
+    return plan_swing_up(case.model, target or case.target, demo or case.demo, START,
+                         planner_settings(case.config), case.rows, case.last_accel)
+
+
+def ipopt_solver(case: PlanningCase):
+    """CasADi/IPOPT multiple shooting on the identical Eq. 1 / Eq. 6 problem over the knots.
+
+    Decision variables: the spline knots (bounded by the acceleration limit, as ours) and the
+    states of frames 1..N, tied by the Eq. 1 step as equality constraints; the objective is
+    the squared sum of the same residuals as ours; exact Hessians by CasADi's AD.
+    Returns (solve(x0) -> (knots, iterations, status), initial guess from our seed).
+    """
+    import casadi as ca
+
+    from pipeline.steps import planner_settings
+    from stages.plan import plan_problem, rollout
+
+    settings = planner_settings(case.config)
+    problem = plan_problem(case.model, case.target, case.demo, START, settings, case.rows,
+                           case.last_accel)
+    n, p = problem.basis.shape
+    a1, a2 = case.model.alpha1, case.model.alpha2
+    lead = 0.5 * FRAME_DT if case.model.angle_at == "mid_frame" else 0.0
+    h = FRAME_DT
+    q = ca.SX.sym("q", p)
+    frames = ca.SX.sym("X", 4, n)
+    accel = ca.mtimes(ca.DM(problem.basis), q)
+    reward = settings.reward
+    w_state = ca.DM(np.sqrt(reward.state))
+    limit = settings.workspace_m - settings.workspace_margin_m
+    ws = math.sqrt(settings.workspace_weight)
+    target = case.target.states
+    previous = ca.DM(START)
+    gaps, residuals = [], []
+    for k in range(n):
+        theta, theta_dot, x, x_dot = (previous[i] for i in range(4))
+        angle = theta + lead * theta_dot
+        theta_dot_next = (1 - a1) * theta_dot + a2 * (ca.sin(angle)
+                                                      + accel[k] * ca.cos(angle) / GRAVITY)
+        step = ca.vertcat(theta + 0.5 * h * (theta_dot + theta_dot_next), theta_dot_next,
+                          x + h * x_dot + 0.5 * h * h * accel[k], x_dot + h * accel[k])
+        state = frames[:, k]
+        gaps.append(state - step)
+        residuals.append((state - ca.DM(target[k + 1])) * w_state)
+        stop = state[2] + state[3] * ca.fabs(state[3]) / (2 * settings.braking_accel)
+        residuals.append(ws * ca.fmax(ca.fabs(stop) - limit, 0))
+        previous = state
+    residuals.append((frames[:, n - 1] - ca.DM(target[n])) * ca.DM(np.sqrt(reward.transition)))
+    residuals.append(accel * math.sqrt(reward.control))
+    objective = ca.sumsqr(ca.vertcat(*residuals))
+    variables = ca.vertcat(q, ca.reshape(frames, -1, 1))
+    solver = ca.nlpsol("ipopt_plan", "ipopt", {"x": variables, "f": objective,
+                                               "g": ca.vertcat(*gaps)},
+                       {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                        "ipopt.max_iter": 3000})
+    seed_states = rollout(problem.predict, START, problem.basis @ problem.seed).states[1:]
+    x0 = np.concatenate([problem.seed, seed_states.ravel()])
+    bound = problem.bound
+    lower = np.r_[np.full(p, -bound), np.full(4 * n, -np.inf)]
+    upper = np.r_[np.full(p, bound), np.full(4 * n, np.inf)]
+
+    def solve() -> tuple[np.ndarray, int, str]:
+        """One IPOPT solve from the seed."""
+        found = solver(x0=x0, lbx=lower, ubx=upper, lbg=0, ubg=0)
+        stats = solver.stats()
+        return (np.asarray(found["x"]).ravel()[:p], int(stats["iter_count"]),
+                str(stats["return_status"]))
+
+    return solve, problem
+
+
+def bench_parametric(case: PlanningCase, name: str, repeats: int) -> dict:
+    """Our plan against IPOPT on one parametric problem: times, costs, iterations, ratios."""
+    build_begin = time.perf_counter()
+    solve, problem = ipopt_solver(case)
+    build_s = time.perf_counter() - build_begin
+    ours_s, plan = timed(lambda: our_plan(case), repeats)
+    ipopt_s, (knots, ipopt_iterations, status) = timed(solve, repeats)
+    # Both costs by the same residual code, at each method's knots (IPOPT's states agree with
+    # a rollout of its knots to its constraint tolerance).
+    ours_cost, ipopt_cost = problem.cost(plan.knots), problem.cost(knots)
+    return {
+        f"plan_parametric_{name}_ms": 1e3 * ours_s,
+        f"ipopt_parametric_{name}_ms": 1e3 * ipopt_s,
+        f"ipopt_build_{name}_ms": 1e3 * build_s,
+        f"plan_parametric_{name}_cost": ours_cost,
+        f"ipopt_parametric_{name}_cost": ipopt_cost,
+        f"plan_parametric_{name}_evaluations": plan.iterations,
+        f"ipopt_parametric_{name}_iterations": ipopt_iterations,
+        f"ipopt_parametric_{name}_status": status,
+        f"plan_parametric_{name}_frames": int(problem.basis.shape[0]),
+        f"plan_vs_ipopt_time_ratio{'' if name == 'one_pump' else '_' + name}": ours_s / ipopt_s,
+        f"plan_vs_ipopt_cost_ratio{'' if name == 'one_pump' else '_' + name}":
+            ours_cost / ipopt_cost,
+    }
+
+
+def bench_nonparametric(case: PlanningCase, repeats: int) -> dict:
+    """The nonparametric plan on the one-pump problem (database from a real trial 1)."""
+    seconds, plan = timed(lambda: our_plan(case), repeats)
+    return {"plan_nonparametric_one_pump_ms": 1e3 * seconds,
+            "plan_nonparametric_one_pump_evaluations": plan.iterations,
+            "plan_nonparametric_one_pump_cost": plan.cost,
+            "plan_nonparametric_database_rows": int(len(case.rows))}
+
+
+def stretched(demo: Demonstration, frames: int) -> Demonstration:
+    """The demonstration's swing-up slowed down (or sped up) to last `frames` frames."""
+    factor = frames / demo.transition
+    old = np.arange(demo.transition + 1)
+    new = np.arange(frames + 1) / factor
+    scale = np.array([1.0, 1.0 / factor, 1.0, 1.0 / factor])
+    states = np.column_stack([np.interp(new, old, demo.swing_states[:, i]) * scale[i]
+                              for i in range(4)])
+    accel = np.interp(new[:-1], old[:-1], demo.swing_accel) / factor**2
+    return Demonstration(source=f"{demo.source} over {frames} frames",
+                         t=np.arange(frames + 1) * FRAME_DT, states=states,
+                         accel=np.r_[accel, 0.0], transition=frames)
+
+
+def bench_horizons(case: PlanningCase, horizons: tuple[int, ...], repeats: int) -> dict:
+    """Plan time (parametric) at the given horizons (frames), and its growth exponent."""
+    from stages.plan import adjusted_target
+
+    result, points = {}, []
+    for frames in horizons:
+        demo = stretched(case.demo, frames)
+        target = adjusted_target(demo, 0.0, 0.0)
+        seconds, plan = timed(lambda d=demo, t=target: our_plan(case, t, d), repeats)
+        result[f"plan_ms_horizon_{frames}"] = 1e3 * seconds
+        result[f"plan_evaluations_horizon_{frames}"] = plan.iterations
+        result[f"plan_ms_per_evaluation_horizon_{frames}"] = 1e3 * seconds / plan.iterations
+        points.append((frames, seconds, seconds / plan.iterations))
+    result["plan_time_horizon_exponent"] = growth(points, 1)
+    result["plan_time_per_evaluation_horizon_exponent"] = growth(points, 2)
+    return result
+
+
+def growth(points: list[tuple], column: int) -> float:
+    """The exponent b of a power law t = a n^b fitted through the first and last point."""
+    (n0, *first), (n1, *last) = points[0], points[-1]
+    return math.log(last[column - 1] / first[column - 1]) / math.log(n1 / n0)
+
+
+def synthetic_rows(n: int, model: TaskModel, rng: np.random.Generator) -> tuple:
+    """n LWR training points spread over the swing-up's states, targets from Eq. 1 plus noise."""
+    low = np.array([-np.pi, -12.0, -0.45, -2.5, -30.0])
+    inputs = rng.uniform(low, -low, size=(n, 5))
+    theta = inputs[:, 0] + 0.5 * FRAME_DT * inputs[:, 1]
+    change = (-model.alpha1 * inputs[:, 1]
+              + model.alpha2 * (np.sin(theta) + inputs[:, 4] * np.cos(theta) / GRAVITY))
+    return inputs, change + rng.normal(0.0, 0.05, n)
+
+
+def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
+    """LWR single-query time (as the planner's rollout asks) at database sizes `sizes`.
+
+    Bandwidths shrink with the data at the kernel-regression rate (Silverman's rule,
+    spread * (4 / (d + 2) n)^(1 / (d + 4))), as cross-validation picks them on denser data; at
+    a fixed bandwidth the neighbours of a query, and its time, grow in proportion to the data
+    (reported too, as `lwr_fixed_bandwidth_query_ms_*`).
+    """
+    from stages.fit import LWR_PERIODIC
+    from stages.fit.lwr import LocallyWeightedRegression, input_spread
+
+    rng = np.random.default_rng(0)
+    eq1 = TaskModel(kind="parametric", alpha1=0.007, alpha2=0.57, n_frames=0)
+    result, points, fixed_points = {}, [], []
+    dims = 5
+    fixed = None
+    for n in sizes:
+        inputs, targets = synthetic_rows(n, eq1, rng)
+        spread = input_spread(inputs, LWR_PERIODIC)
+        rate = spread * (4.0 / ((dims + 2) * n)) ** (1.0 / (dims + 4))
+        fixed = rate if fixed is None else fixed
+        probe = synthetic_rows(queries, eq1, np.random.default_rng(1))[0]
+        for bandwidths, store, label in ((rate, points, ""), (fixed, fixed_points, "fixed_")):
+            estimator = LocallyWeightedRegression(bandwidths=tuple(bandwidths),
+                                                  periodic=LWR_PERIODIC, ridge=1e-5,
+                                                  affine_in=4)
+            fit_begin = time.perf_counter()
+            estimator.fit(inputs, targets)
+            fit_s = time.perf_counter() - fit_begin
+
+            def ask(e=estimator, probe=probe) -> int:
+                """Every probe as a single query; the total neighbours within the cutoff."""
+                return sum(int(e.local_fit(probe[i:i + 1]).support.size) for i in range(queries))
+
+            seconds, _ = timed(ask, 3)
+            neighbours = np.mean([len(f) for f in estimator.tree_.query_ball_point(
+                estimator._embed(probe), estimator.cutoff)])
+            key = f"{n // 1000}k"
+            result[f"lwr_{label}query_ms_{key}"] = 1e3 * seconds / queries
+            result[f"lwr_{label}neighbours_{key}"] = float(neighbours)
+            if not label:
+                result[f"lwr_fit_ms_{key}"] = 1e3 * fit_s
+            store.append((n, seconds))
+    result["lwr_query_size_exponent"] = growth(points, 1)
+    result["lwr_fixed_bandwidth_query_size_exponent"] = growth(fixed_points, 1)
+    return result
+
+
+# ---------------------------------------------------------------------------------------------
+# Simulation
+
+
+def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
+    """Our executor (servo, vision, filter, switch logic) against bare mj_step on its model."""
+    import mujoco
+
+    from pipeline import io, steps
+    from stages.execute import ExecutionSettings, execute
+    from stages.execute.world import build_world
+
+    config = case.config
+    balance = io.load_balance(steps.trial_dir(case.job, 2) / "model.json")
+    settings = ExecutionSettings(capture_angle=config.capture.angle_rad,
+                                 capture_velocity=config.capture.velocity_rad_s,
+                                 balance_s=config.success.hold_s + 1.5)
+    world = build_world(config.robot)
+    seconds, record = timed(lambda: execute(config.robot, plan.accel, balance, settings,
+                                            steps.rng_for(config, steps.TRIAL_SEED, 2), world),
+                            repeats)
+    frames = record.t.size - 1
+    physics_steps = frames * world.substeps
+    model, data = world.model, world.data
+
+    def bare() -> None:
+        """The same number of physics steps with nothing else."""
+        world.reset()
+        step = mujoco.mj_step
+        for _ in range(physics_steps):
+            step(model, data)
+
+    bare_s, _ = timed(bare, repeats)
+    executor_rate, bare_rate = physics_steps / seconds, physics_steps / bare_s
+    return {"executor_trial_ms": 1e3 * seconds, "executor_frames": frames,
+            "executor_frames_per_s": frames / seconds,
+            "executor_physics_steps_per_s": executor_rate,
+            "mj_step_steps_per_s": bare_rate,
+            "executor_vs_mj_step_ratio": executor_rate / bare_rate}
+
+
+# ---------------------------------------------------------------------------------------------
+# Whole jobs, sweeps, imports (each in its own process, as a user runs them)
+
+
+def _run(command: list[str], env: dict[str, str]) -> tuple[float, int, float]:
+    """Run a command: (wall s, exit status, peak resident memory of the process in MB)."""
+    begin = time.perf_counter()
+    process = subprocess.Popen(command, cwd=PROJECT_ROOT, env=env, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(process.pid, 0)
+    seconds = time.perf_counter() - begin
+    process.returncode = os.waitstatus_to_exitcode(status)
+    if process.returncode != 0:
+        error = process.stderr.read().decode(errors="replace").strip().splitlines()
+        raise RuntimeError(f"{' '.join(command)} failed ({process.returncode}): "
+                           f"{error[-1] if error else ''}")
+    process.stderr.close()
+    return seconds, process.returncode, usage.ru_maxrss / 1024.0
+
+
+def bench_jobs(work: Path, repeats: int, quick: bool) -> dict:
+    """One default job end to end (tracking on) and the 8-job sweep on 2 joblib workers."""
+    env = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
+    store = [f"tracking.uri=sqlite:///{work / 'mlflow.db'}", "tracking.skip_finished=false"]
+    app = [sys.executable, "-m", "pipeline.run"]
+    runs = []
+    for i in range(repeats + 1):  # the first creates the store: a warm-up
+        runs.append(_run([*app, f"hydra.run.dir={work / 'job' / str(i)}", *store], env))
+    job_s = statistics.median(r[0] for r in runs[1:])
+    peak_mb = max(r[2] for r in runs[1:])
+    short = ["trials.max=1"] if quick else []
+    sweep_s, _, sweep_peak = _run([*app, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                                   *SWEEP, *short, f"hydra.sweep.dir={work / 'sweep'}", *store],
+                                  env)
+    return {"default_job_s": job_s, "default_job_peak_mb": peak_mb, "sweep8_s": sweep_s,
+            "sweep8_trials_max": 1 if quick else None}
+
+
+def bench_imports(repeats: int) -> dict:
+    """Import time of each stage entry point in a fresh interpreter (median), and the worst."""
+    result = {}
+    for module in STAGE_MODULES:
+        code = (f"import time; t = time.perf_counter(); import {module}; "
+                "print(time.perf_counter() - t)")
+        times = [float(subprocess.run([sys.executable, "-c", code], cwd=PROJECT_ROOT,
+                                      capture_output=True, text=True, check=True).stdout)
+                 for _ in range(repeats)]
+        result[f"import_{module}_s"] = statistics.median(times)
+    result["import_max_s"] = max(result.values())
+    return result
+
+
+# ---------------------------------------------------------------------------------------------
+# Report
+
+TABLE = (  # key, label, unit, target
+    ("plan_parametric_one_pump_ms", "plan, parametric, one-pump", "ms", None),
+    ("ipopt_parametric_one_pump_ms", "CasADi/IPOPT multiple shooting, one-pump", "ms", None),
+    ("plan_vs_ipopt_time_ratio", "plan / IPOPT time, one-pump", "", "<= 1.0"),
+    ("plan_vs_ipopt_cost_ratio", "plan / IPOPT cost, one-pump", "", "<= 1.01"),
+    ("plan_parametric_two_pump_ms", "plan, parametric, two-pump", "ms", None),
+    ("ipopt_parametric_two_pump_ms", "CasADi/IPOPT multiple shooting, two-pump", "ms", None),
+    ("plan_vs_ipopt_time_ratio_two_pump", "plan / IPOPT time, two-pump", "", "<= 1.0"),
+    ("plan_vs_ipopt_cost_ratio_two_pump", "plan / IPOPT cost, two-pump", "", "<= 1.01"),
+    ("plan_nonparametric_one_pump_ms", "plan, nonparametric, one-pump", "ms", "< 100"),
+    ("executor_frames_per_s", "executor", "frames/s", None),
+    ("mj_step_steps_per_s", "bare mj_step", "steps/s", None),
+    ("executor_vs_mj_step_ratio", "executor / mj_step physics steps per s", "", ">= 0.3"),
+    ("default_job_s", "one default job, tracking on", "s", "< 10"),
+    ("default_job_peak_mb", "peak memory of a job", "MB", None),
+    ("sweep8_s", "8-job sweep, joblib, 2 workers", "s", "< 60"),
+    ("import_max_s", "slowest stage entry point import", "s", "< 1.5"),
+    ("plan_ms_horizon_75", "plan, horizon 75 frames", "ms", None),
+    ("plan_ms_horizon_150", "plan, horizon 150 frames", "ms", None),
+    ("plan_ms_horizon_300", "plan, horizon 300 frames", "ms", None),
+    ("plan_time_horizon_exponent", "plan time ~ horizon^b", "b", "~1"),
+    ("plan_time_per_evaluation_horizon_exponent", "plan time per evaluation ~ horizon^b", "b",
+     "~1"),
+    ("lwr_query_ms_1k", "LWR query, 1k points", "ms", None),
+    ("lwr_query_ms_10k", "LWR query, 10k points", "ms", None),
+    ("lwr_query_ms_100k", "LWR query, 100k points", "ms", None),
+    ("lwr_query_size_exponent", "LWR query time ~ size^b", "b", "< 1"),
+    ("lwr_fixed_bandwidth_query_size_exponent", "same, bandwidth fixed at the 1k one", "b",
+     None),
+)
+
+
+def table(results: dict) -> str:
+    """The benchmark as a Markdown table (key, value, target)."""
+    lines = ["| measure | value | target |", "|---|---|---|"]
+    for key, label, unit, target in TABLE:
+        value = results.get(key)
+        if value is None:
+            continue
+        shown = f"{value:.3g}" if abs(value) < 1000 else f"{value:,.0f}"
+        lines.append(f"| {label} (`{key}`) | {shown} {unit} | {target or ''} |")
+    return "\n".join(lines)
+
+
+def machine() -> dict:
+    """Date, machine and commit of a benchmark run."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=PROJECT_ROOT,
+                                capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        commit = None
+    return {"date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "cores": os.cpu_count(),
+            "machine": platform.processor() or platform.machine(), "commit": commit,
+            "python": platform.python_version()}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark, write the JSON file, print the table; exit 2 without CasADi."""
+    parser = argparse.ArgumentParser(prog="python -m pipeline.bench")
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer repeats, smaller growth runs, a sweep of 1-trial jobs")
+    parser.add_argument("--output", type=Path, default=PROJECT_ROOT / "outputs" / "bench.json")
+    args = parser.parse_args(argv)
+    try:
+        import casadi  # noqa: F401 (checked before anything runs)
+    except ImportError:
+        print(MISSING_CASADI, file=sys.stderr)
+        return 2
+    repeats = 3 if args.quick else 7
+    results = {**machine(), "quick": args.quick}
+    with tempfile.TemporaryDirectory(prefix="swingup-bench-") as tmp:
+        work = Path(tmp)
+        one = planning_case(["model=parametric", "demo=one_pump"], work)
+        two = planning_case(["model=parametric", "demo=two_pump"], work)
+        local = planning_case(["model=nonparametric", "demo=one_pump"], work)
+        results.update(bench_parametric(one, "one_pump", repeats))
+        results.update(bench_parametric(two, "two_pump", repeats))
+        results.update(bench_nonparametric(local, repeats))
+        results.update(bench_executor(one, our_plan(one), repeats))
+        results.update(bench_horizons(one, (75, 150) if args.quick else (75, 150, 300), repeats))
+        results.update(bench_lwr((1000, 10000) if args.quick else (1000, 10000, 100000), 75))
+        results.update(bench_imports(1 if args.quick else 3))
+        results.update(bench_jobs(work, 1 if args.quick else 3, args.quick))
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text(json.dumps(results, indent=2) + "\n")
+    print(f"{results['date']}, {results['cores']} cores, commit {results['commit']}"
+          f"{' (quick)' if args.quick else ''}")
+    print(table(results))
+    print(f"-> {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

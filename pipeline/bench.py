@@ -372,11 +372,11 @@ def bench_jobs(work: Path, repeats: int, quick: bool) -> dict:
     env = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
     store = [f"tracking.uri=sqlite:///{work / 'mlflow.db'}", "tracking.skip_finished=false"]
     app = [sys.executable, "-m", "pipeline.run"]
-    runs = []
-    for i in range(repeats + 1):  # the first creates the store: a warm-up
-        runs.append(_run([*app, f"hydra.run.dir={work / 'job' / str(i)}", *store], env))
-    job_s = statistics.median(r[0] for r in runs[1:])
-    peak_mb = max(r[2] for r in runs[1:])
+    warmup = 0 if quick else 1  # the first job creates the store
+    runs = [_run([*app, f"hydra.run.dir={work / 'job' / str(i)}", *store], env)
+            for i in range(warmup + repeats)]
+    job_s = statistics.median(r[0] for r in runs[warmup:])
+    peak_mb = max(r[2] for r in runs[warmup:])
     short = ["trials.max=1"] if quick else []
     sweep_s, _, sweep_peak = _run([*app, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
                                    *SWEEP, *short, f"hydra.sweep.dir={work / 'sweep'}", *store],

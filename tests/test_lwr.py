@@ -165,3 +165,20 @@ def test_affine_in_must_name_a_non_angle_input(data):
     x, y = data
     with pytest.raises(InputError, match="affine_in"):
         LocallyWeightedRegression(bandwidths=(1.0, 1.0), periodic=(0,), affine_in=0).fit(x, y)
+
+
+def test_small_databases_skip_the_kd_tree_and_answer_the_same(data, monkeypatch):
+    """Below BRUTE_FORCE_POINTS every point is a candidate; the cutoff leaves the tree's set."""
+    from stages.fit import lwr
+
+    x, y = data
+    queries = np.column_stack([RNG.uniform(-np.pi, np.pi, 20), RNG.uniform(-2, 2, 20)])
+    model = LocallyWeightedRegression(bandwidths=(0.3, 0.4), periodic=(0,), ridge=1e-4,
+                                      affine_in=1).fit(x, y)
+    monkeypatch.setattr(lwr, "BRUTE_FORCE_POINTS", 0)
+    with_tree = model.local_fit(queries)
+    monkeypatch.setattr(lwr, "BRUTE_FORCE_POINTS", len(y))
+    brute = model.local_fit(queries)
+    for field in ("value", "gradient", "support", "support_gradient"):
+        np.testing.assert_allclose(getattr(brute, field), getattr(with_tree, field),
+                                   rtol=1e-9, atol=1e-12)

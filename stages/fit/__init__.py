@@ -15,7 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import control
 import numpy as np
 from sklearn.linear_model import LinearRegression
 
@@ -232,6 +231,8 @@ def balance_system(coefficients: np.ndarray, dt: float = FRAME_DT) -> tuple[np.n
 
 def balance_gain(coefficients: np.ndarray, q: list[float], r: float) -> np.ndarray:
     """Eq. 5: the LQR gain K (u = -K x) for the Eq. 3 model and Eq. 4 weights (control.dlqr)."""
+    import control  # here, not at the top: it takes about 1 s to import, the other stages none
+
     a, b = balance_system(np.asarray(coefficients, dtype=float))
     gain, _, _ = control.dlqr(a, b, np.diag(q), np.array([[r]]))
     return np.asarray(gain).ravel()

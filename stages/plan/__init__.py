@@ -20,7 +20,6 @@ from scipy.optimize import least_squares
 
 from pipeline.task import Eq6Weights, in_capture_region
 from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
-from stages.fit import local_model
 
 # One step of a learned model at (state (4,), u): theta_dot[k+1] and its gradient with respect
 # to (theta, theta_dot, x, x_dot, u), then the data support there and its gradient (None for a
@@ -88,6 +87,8 @@ def lwr_theta_dot(model: TaskModel, rows: np.ndarray) -> ThetaDotModel:
 
     Its support is relative to the median support of the stored points (see `DataSupport`).
     """
+    from stages.fit import local_model  # here: stages.fit imports scikit-learn, Eq. 1 needs none
+
     estimator = local_model(model, rows)
     typical = float(np.median(estimator.local_fit(estimator.X_).support))
     query = np.empty((1, 5))

@@ -18,6 +18,7 @@ workspace terms), horizon, knot parameterisation of the hand acceleration, bound
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -117,6 +118,7 @@ def ipopt_solver(case: PlanningCase):
     Returns (solve(x0) -> (knots, iterations, status), initial guess from our seed).
     """
     import casadi as ca
+    from threadpoolctl import threadpool_limits
 
     from pipeline.steps import planner_settings
     from stages.plan import plan_problem, rollout
@@ -166,8 +168,9 @@ def ipopt_solver(case: PlanningCase):
     upper = np.r_[np.full(p, bound), np.full(4 * n, np.inf)]
 
     def solve() -> tuple[np.ndarray, int, str]:
-        """One IPOPT solve from the seed."""
-        found = solver(x0=x0, lbx=lower, ubx=upper, lbg=0, ubg=0)
+        """One IPOPT solve from the seed, on one BLAS thread (as our planner's solver)."""
+        with threadpool_limits(1, user_api="blas"):
+            found = solver(x0=x0, lbx=lower, ubx=upper, lbg=0, ubg=0)
         stats = solver.stats()
         return (np.asarray(found["x"]).ravel()[:p], int(stats["iter_count"]),
                 str(stats["return_status"]))
@@ -210,35 +213,40 @@ def bench_nonparametric(case: PlanningCase, repeats: int) -> dict:
             "plan_nonparametric_database_rows": int(len(case.rows))}
 
 
-def stretched(demo: Demonstration, frames: int) -> Demonstration:
-    """The demonstration's swing-up slowed down (or sped up) to last `frames` frames."""
-    factor = frames / demo.transition
-    old = np.arange(demo.transition + 1)
-    new = np.arange(frames + 1) / factor
-    scale = np.array([1.0, 1.0 / factor, 1.0, 1.0 / factor])
-    states = np.column_stack([np.interp(new, old, demo.swing_states[:, i]) * scale[i]
-                              for i in range(4)])
-    accel = np.interp(new[:-1], old[:-1], demo.swing_accel) / factor**2
-    return Demonstration(source=f"{demo.source} over {frames} frames",
-                         t=np.arange(frames + 1) * FRAME_DT, states=states,
-                         accel=np.r_[accel, 0.0], transition=frames)
+def delayed(demo: Demonstration, frames: int) -> Demonstration:
+    """The demonstration's swing-up after hanging still, so that it lasts `frames` frames.
+
+    The same swing-up on a longer horizon: the plan's problem is as hard, only longer.
+    """
+    wait = frames - demo.transition
+    states = np.vstack([np.repeat(demo.swing_states[:1], wait, axis=0), demo.swing_states])
+    accel = np.r_[np.zeros(wait), demo.swing_accel, 0.0]
+    return Demonstration(source=f"{demo.source} after {wait} frames at rest",
+                         t=np.arange(frames + 1) * FRAME_DT, states=states, accel=accel,
+                         transition=frames)
 
 
 def bench_horizons(case: PlanningCase, horizons: tuple[int, ...], repeats: int) -> dict:
-    """Plan time (parametric) at the given horizons (frames), and its growth exponent."""
+    """Plan time (parametric, ours and IPOPT's) at the given horizons (frames), and its growth."""
     from stages.plan import adjusted_target
 
-    result, points = {}, []
+    result, points, ipopt_points = {}, [], []
     for frames in horizons:
-        demo = stretched(case.demo, frames)
-        target = adjusted_target(demo, 0.0, 0.0)
-        seconds, plan = timed(lambda d=demo, t=target: our_plan(case, t, d), repeats)
+        demo = delayed(case.demo, frames)
+        longer = dataclasses.replace(case, demo=demo, target=adjusted_target(demo, 0.0, 0.0),
+                                     last_accel=demo.swing_accel)
+        seconds, plan = timed(lambda c=longer: our_plan(c), repeats)
+        solve, _ = ipopt_solver(longer)
+        ipopt_s, _ = timed(solve, repeats)
         result[f"plan_ms_horizon_{frames}"] = 1e3 * seconds
         result[f"plan_evaluations_horizon_{frames}"] = plan.iterations
         result[f"plan_ms_per_evaluation_horizon_{frames}"] = 1e3 * seconds / plan.iterations
+        result[f"ipopt_ms_horizon_{frames}"] = 1e3 * ipopt_s
         points.append((frames, seconds, seconds / plan.iterations))
+        ipopt_points.append((frames, ipopt_s))
     result["plan_time_horizon_exponent"] = growth(points, 1)
     result["plan_time_per_evaluation_horizon_exponent"] = growth(points, 2)
+    result["ipopt_time_horizon_exponent"] = growth(ipopt_points, 1)
     return result
 
 
@@ -425,6 +433,7 @@ TABLE = (  # key, label, unit, target
     ("plan_time_horizon_exponent", "plan time ~ horizon^b", "b", "~1"),
     ("plan_time_per_evaluation_horizon_exponent", "plan time per evaluation ~ horizon^b", "b",
      "~1"),
+    ("ipopt_time_horizon_exponent", "IPOPT time ~ horizon^b", "b", None),
     ("lwr_query_ms_1k", "LWR query, 1k points", "ms", None),
     ("lwr_query_ms_10k", "LWR query, 10k points", "ms", None),
     ("lwr_query_ms_100k", "LWR query, 100k points", "ms", None),

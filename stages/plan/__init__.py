@@ -9,6 +9,7 @@ exact Jacobian from forward sensitivities through the rollout. Trial 1 imitates 
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -17,6 +18,7 @@ import numpy as np
 from scipy.interpolate import make_interp_spline
 from scipy.linalg import solve_banded
 from scipy.optimize import least_squares
+from threadpoolctl import ThreadpoolController
 
 from pipeline.task import Eq6Weights, in_capture_region
 from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
@@ -268,6 +270,12 @@ def stopping_point(states: np.ndarray, braking_accel: float) -> tuple[np.ndarray
     return x + x_dot * np.abs(x_dot) / (2 * braking_accel), np.abs(x_dot) / braking_accel
 
 
+@functools.cache
+def _blas_threads() -> ThreadpoolController:
+    """The process's BLAS thread pools (found once: a lookup costs about 0.4 ms)."""
+    return ThreadpoolController()
+
+
 def optimise_knots(
     residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     knots0: np.ndarray,
@@ -284,10 +292,15 @@ def optimise_knots(
             cache[key] = residuals_and_jacobian(q)
         return cache[key]
 
-    result = least_squares(
-        lambda q: evaluate(q)[0], np.clip(knots0, -bound, bound), jac=lambda q: evaluate(q)[1],
-        bounds=(-bound, bound), method="trf", x_scale="jac", max_nfev=max_iterations,
-    )
+    # One BLAS thread: the solver's SVDs are of tall, thin Jacobians, which threads do not
+    # speed up, and with 2 threads per process on 2 busy cores (a sweep's 2 workers) each SVD
+    # took 20-100 times longer (measured: 1804 x 51, 5 ms single-threaded, 0.48 s with 2).
+    with _blas_threads().limit(limits=1, user_api="blas"):
+        result = least_squares(
+            lambda q: evaluate(q)[0], np.clip(knots0, -bound, bound),
+            jac=lambda q: evaluate(q)[1], bounds=(-bound, bound), method="trf", x_scale="jac",
+            max_nfev=max_iterations,
+        )
     return result.x, float(2 * result.cost), int(result.nfev)
 
 

@@ -151,17 +151,23 @@ def execute(
     # All frames' vision noise in one draw: the same numbers, in the same order, as one draw
     # per frame.
     noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m], (n_frames + 1, 2))
+    delay = delay_steps * world.timestep
+    # A necessary condition of the capture region, in plain floats, so that the full check
+    # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
+    # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
+    near_upright = math.cos(settings.capture_angle) - 1e-9
     for k in range(n_frames + 1):
         true_states[k] = world.state()
         at_limit[k] = abs(true_states[k, 2]) >= limit
         measured[k] = history[-1 - delay_steps]
         measured[k] += noise[k]
-        estimator.update(t[k] - delay_steps * world.timestep, measured[k])
+        estimator.update(t[k] - delay, measured[k])
         estimated[k] = estimator.estimate(t[k])
         if k == n_frames:
             break
-        if switch < 0 and in_capture_region(estimated[k], settings.capture_angle,
-                                            settings.capture_velocity) and balance is not None:
+        if (switch < 0 and balance is not None and math.cos(estimated[k, 0]) > near_upright
+                and in_capture_region(estimated[k], settings.capture_angle,
+                                      settings.capture_velocity)):
             switch = k
         if switch >= 0:
             state = estimated[k].copy()
@@ -182,7 +188,7 @@ def execute(
         if hand_motion is not commands:
             hand_motion.set(k, hand_accel[k])
     return TrialRecord(
-        t=t, true_states=true_states, measured_t=t - delay_steps * world.timestep,
+        t=t, true_states=true_states, measured_t=t - delay,
         measured=measured, estimated=estimated, commanded=commands.values[:n_frames].copy(),
         hand_accel=hand_accel,
         mode=mode, at_limit=at_limit, switch_frame=switch, open_loop_frames=n_open,

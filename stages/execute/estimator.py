@@ -61,31 +61,36 @@ def _integrate(state: tuple[float, float, float, float], t0: float, t1: float, l
     a, b, c, d = 1.0, 0.0, 0.0, 1.0
     if n == 0:
         return (theta, theta_dot, x, x_dot), (a, b, c, d)
-    sin, cos, ceil = math.sin, math.cos, math.ceil
+    sin, cos = math.sin, math.cos
     floats = commands._floats
     per = SUBSTEPS_PER_FRAME
     first = t0 / FRAME_DT + 1e-9  # substep i acts in frame floor(first + (i + 0.5) / per)
+    frame = math.floor(first + 0.5 / per)
+    # The first substep of the next frame; after it, every `per` substeps start a frame.
+    begin, end = 0, min(n, math.ceil(per * (frame + 1 - first) - 0.5))
     h_g = h * GRAVITY / length
-    for frame in range(math.floor(first + 0.5 / per), math.floor(first + (n - 0.5) / per) + 1):
-        # The substeps whose midpoint lies in this frame: constant command u.
-        steps = min(n, ceil(per * (frame + 1 - first) - 0.5)) - max(0, ceil(per * (frame - first)
-                                                                         - 0.5))
+    while begin < n:
         u = floats[frame] if 0 <= frame < len(floats) else 0.0
         h_u = h * u / length
-        for _ in range(steps):
-            s, co = sin(theta), cos(theta)
-            if jacobian:
+        if jacobian:
+            for _ in range(end - begin):
+                s, co = sin(theta), cos(theta)
                 # One step: theta_dot' = theta_dot + h k, theta' = theta + h theta_dot', with
                 # h k' = slope; its matrix [[1 + h slope, h], [slope, 1]] times the product.
                 slope = h_g * co - h_u * s
                 a, b, c, d = (a + h * (c + slope * a), b + h * (d + slope * b),
                               c + slope * a, d + slope * b)
-            theta_dot += h_g * s + h_u * co
-            theta += h * theta_dot
+                theta_dot += h_g * s + h_u * co
+                theta += h * theta_dot
+        else:
+            for _ in range(end - begin):
+                theta_dot += h_g * sin(theta) + h_u * cos(theta)
+                theta += h * theta_dot
         # The hand over those substeps, in closed form (constant acceleration).
-        span = steps * h
+        span = (end - begin) * h
         x += span * x_dot + 0.5 * span * span * u
         x_dot += span * u
+        begin, end, frame = end, min(n, end + per), frame + 1
     return (theta, theta_dot, x, x_dot), (a, b, c, d)
 
 

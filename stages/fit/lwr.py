@@ -35,9 +35,9 @@ class LocalFit:
     """
 
     value: np.ndarray  # (Q,)
-    gradient: np.ndarray  # (Q, D)
+    gradient: np.ndarray | None  # (Q, D); None when not asked for
     support: np.ndarray  # (Q,)
-    support_gradient: np.ndarray  # (Q, D)
+    support_gradient: np.ndarray | None  # (Q, D); None when not asked for
 
 
 def wrapped(difference: np.ndarray) -> np.ndarray:
@@ -109,24 +109,39 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         self.used_ = np.flatnonzero(np.isfinite(self.bandwidths_))
         self.angular_ = np.isin(self.used_, self.periodic)
         self.affine_ = self.affine_in is not None and self.affine_in in self.used_
+        # The stored angles' (sin, cos), the local models' features, computed once.
+        angles = X[:, self.used_[self.angular_]]
+        self.sin_, self.cos_ = np.sin(angles), np.cos(angles)
+        self.stored_ = X[:, self.used_]
+        n_linear, n_angular = int((~self.angular_).sum()), int(self.angular_.sum())
+        width = 1 + n_linear + 2 * n_angular
         if self.affine_:
             self.control_ = int(np.flatnonzero(self.used_ == self.affine_in)[0])
             others = np.flatnonzero(~self.angular_)
             self.others_ = others[others != self.control_]
+            width += self.others_.size + 2 * n_angular
+        # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
+        # (no weight) predicts 0 instead of failing.
+        self.regulariser_ = np.diag(np.r_[1e-12, np.full(width - 1, self.ridge)])
         self.tree_ = cKDTree(self._embed(X))
         return self
 
-    def _neighbours(self, queries: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Padded neighbour indices (Q, K) within the cutoff and their validity mask.
+    def _candidates(self, queries: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The stored points a query may weigh: their used inputs (Q|1, K, d), targets,
+        angles' sin and cos, and a validity mask (Q, K) (None: all valid).
 
-        A database of at most BRUTE_FORCE_POINTS offers all its points to every query (the
-        cutoff is applied exactly afterwards either way): below that, a KD-tree query costs
-        more than the distances it saves (the planner asks one query at a time).
+        A database of at most BRUTE_FORCE_POINTS offers all its points to every query, as
+        arrays shared by all queries (the cutoff is applied exactly afterwards either way):
+        below that, a KD-tree query and the gathers cost more than the distances they save
+        (the planner asks one query at a time). Larger ones ask the KD-tree.
         """
         if self.X_.shape[0] <= BRUTE_FORCE_POINTS:
-            shape = (queries.shape[0], self.X_.shape[0])
-            return (np.broadcast_to(np.arange(shape[1]), shape),
-                    np.ones(shape, dtype=bool))
+            return self.stored_[None], self.y_[None], self.sin_[None], self.cos_[None], None
+        index, mask = self._neighbours(queries)
+        return self.stored_[index], self.y_[index], self.sin_[index], self.cos_[index], mask
+
+    def _neighbours(self, queries: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Padded neighbour indices (Q, K) within the cutoff (KD-tree) and their validity mask."""
         found = self.tree_.query_ball_point(self._embed(queries), self.cutoff, return_sorted=False)
         if queries.shape[0] == 1:
             found = [found[0]]
@@ -138,8 +153,11 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
             mask[q, : len(f)] = True
         return index, mask
 
-    def local_fit(self, X) -> LocalFit:  # noqa: N803
+    def local_fit(self, X, derivatives: bool = True) -> LocalFit:  # noqa: N803
         """The local linear fits at the queries: prediction, exact gradient and data support.
+
+        Without `derivatives` only the prediction and the support are computed (the gradients
+        are None): what `predict`, and so cross-validation, needs, in about half the time.
 
         With z_i = (x_i - q) / h (angles wrapped), weights w_i = exp(-|z_i|^2 / 2), and the
         local model y ~ b0 + b.f_i, f_i = (phi(x_i) - phi(q)) / h, fitted with a ridge on b,
@@ -159,19 +177,18 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         queries = np.atleast_2d(np.asarray(X, dtype=float))
         used, angular = self.used_, self.angular_
         h = self.bandwidths_[used]
-        index, mask = self._neighbours(queries)
-        stored = self.X_[index][..., used]
+        stored, y, stored_sin, stored_cos, mask = self._candidates(queries)
         at = queries[:, None, used]
         diff = stored - at
         diff[..., angular] = wrapped(diff[..., angular])
         z = diff / h
         distance2 = (z * z).sum(axis=2)
-        mask &= distance2 <= self.cutoff**2
-        w = np.where(mask, np.exp(-0.5 * distance2), 0.0)
+        within = distance2 <= self.cutoff**2
+        w = np.where(within if mask is None else within & mask, np.exp(-0.5 * distance2), 0.0)
         a_h = h[angular]
         features = [np.ones(z.shape[:2] + (1,)), z[..., ~angular],
-                    (np.sin(stored[..., angular]) - np.sin(at[..., angular])) / a_h,
-                    (np.cos(stored[..., angular]) - np.cos(at[..., angular])) / a_h]
+                    (stored_sin - np.sin(at[..., angular])) / a_h,
+                    (stored_cos - np.cos(at[..., angular])) / a_h]
         if self.affine_:
             # Products of the centred control with the other local features: the local model
             # is affine in the control, y ~ f(s) + g(s) u, with g varying across the kernel
@@ -179,19 +196,17 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
             u = z[..., self.control_:self.control_ + 1]
             features += [u * z[..., self.others_], u * features[2], u * features[3]]
         design = np.concatenate(features, axis=2)
-        y = self.y_[index]
         # Batched matrix products rather than einsum: these small per-query systems are where
         # the planner's rollouts and the cross-validation spend their time.
         weighted_t = (design * w[..., None]).transpose(0, 2, 1)
-        normal = weighted_t @ design
-        # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
-        # (no weight) predicts 0 instead of failing.
-        regulariser = np.full(design.shape[2], self.ridge)
-        regulariser[0] = 1e-12
-        normal += np.diag(regulariser)
+        normal = weighted_t @ design + self.regulariser_  # (see `fit`)
         # One solve for the fit (rhs) and for A^-1 e0 (the weights' effect on the prediction).
-        rhs = np.zeros(normal.shape[:2] + (2,))
+        rhs = np.zeros(normal.shape[:2] + (2 if derivatives else 1,))
         rhs[..., 0] = (weighted_t @ y[..., None])[..., 0]
+        if not derivatives:
+            beta = np.linalg.solve(normal, rhs)[..., 0]
+            return LocalFit(value=beta[:, 0], gradient=None, support=w.sum(axis=1),
+                            support_gradient=None)
         rhs[:, 0, 1] = 1.0
         solved = np.linalg.solve(normal, rhs)
         beta = solved[..., 0]
@@ -216,7 +231,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
 
     def predict(self, X) -> np.ndarray:  # noqa: N803
         """The LWR prediction at each query."""
-        return self.local_fit(X).value
+        return self.local_fit(X, derivatives=False).value
 
 
 @dataclass(frozen=True)

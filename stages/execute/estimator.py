@@ -101,6 +101,31 @@ def ideal_propagate(state: np.ndarray, t0: float, t1: float, length: float,
     return np.array(moved)
 
 
+Covariance2 = tuple[float, float, float]  # (p00, p01, p11) of a symmetric 2x2 covariance
+
+
+def _propagated(cov: Covariance2, f: tuple[float, float, float, float],
+                noise: Covariance2) -> Covariance2:
+    """F P F^T + Q for one 2-state block, F = [[a, b], [c, d]]."""
+    p00, p01, p11 = cov
+    a, b, c, d = f
+    r00, r01 = a * p00 + b * p01, a * p01 + b * p11  # first row of F P
+    r10, r11 = c * p00 + d * p01, c * p01 + d * p11  # second row
+    return (r00 * a + r01 * b + noise[0], r00 * c + r01 * d + noise[1],
+            r10 * c + r11 * d + noise[2])
+
+
+def _corrected(position: float, velocity: float, cov: Covariance2, variance: float,
+               measured: float) -> tuple[float, float, Covariance2]:
+    """The Kalman measurement update of one 2-state block whose first state is measured."""
+    p00, p01, p11 = cov
+    s = p00 + variance
+    k0, k1 = p00 / s, p01 / s
+    innovation = measured - position
+    return (position + k0 * innovation, velocity + k1 * innovation,
+            (p00 - k0 * p00, p01 - k0 * p01, p11 - k1 * p01))
+
+
 class DelayedVisionEstimator:
     """Kalman filter on delayed (theta, x) measurements with forward prediction over the delay.
 
@@ -137,20 +162,12 @@ class DelayedVisionEstimator:
         return np.array([[ptt, ptd, 0, 0], [ptd, pdd, 0, 0], [0, 0, qxx, qxv], [0, 0, qxv, qvv]])
 
     def predict(self, dt: float) -> None:
-        """Time update over dt: the state by the idealised model, P <- F P F^T + Q."""
-        self.state, (a, b, c, d) = _integrate(self.state, self.filter_time,
-                                              self.filter_time + dt, self.length,
-                                              self.commands, jacobian=True)
-        ptt, ptd, pdd = self.pendulum_cov
-        # F P (rows of F times P), then times F^T; Q is added per block.
-        r00, r01 = a * ptt + b * ptd, a * ptd + b * pdd
-        r10, r11 = c * ptt + d * ptd, c * ptd + d * pdd
-        nt, ntd, nd = self.pendulum_noise
-        self.pendulum_cov = (r00 * a + r01 * b + nt, r00 * c + r01 * d + ntd,
-                             r10 * c + r11 * d + nd)
-        qxx, qxv, qvv = self.hand_cov
-        mt, mtv, mv = self.hand_noise
-        self.hand_cov = (qxx + 2 * dt * qxv + dt * dt * qvv + mt, qxv + dt * qvv + mtv, qvv + mv)
+        """Time update over dt: the state by the idealised model, P <- F P F^T + Q per block."""
+        self.state, pendulum_f = _integrate(self.state, self.filter_time,
+                                            self.filter_time + dt, self.length, self.commands,
+                                            jacobian=True)
+        self.pendulum_cov = _propagated(self.pendulum_cov, pendulum_f, self.pendulum_noise)
+        self.hand_cov = _propagated(self.hand_cov, (1.0, dt, 0.0, 1.0), self.hand_noise)
 
     def update(self, measured_at: float, measurement: np.ndarray) -> None:
         """Fold in one vision measurement (theta, x) taken at `measured_at`."""
@@ -161,18 +178,10 @@ class DelayedVisionEstimator:
         angle, position = float(measurement[0]), float(measurement[1])
         # Angles are unwrapped: take the measurement branch nearest the prediction.
         angle += 2 * math.pi * round((theta - angle) / (2 * math.pi))
-        ptt, ptd, pdd = self.pendulum_cov
-        s = ptt + self.angle_var
-        k0, k1 = ptt / s, ptd / s
-        innovation = angle - theta
-        theta, theta_dot = theta + k0 * innovation, theta_dot + k1 * innovation
-        self.pendulum_cov = (ptt - k0 * ptt, ptd - k0 * ptd, pdd - k1 * ptd)
-        qxx, qxv, qvv = self.hand_cov
-        s = qxx + self.position_var
-        g0, g1 = qxx / s, qxv / s
-        innovation = position - x
-        x, x_dot = x + g0 * innovation, x_dot + g1 * innovation
-        self.hand_cov = (qxx - g0 * qxx, qxv - g0 * qxv, qvv - g1 * qxv)
+        theta, theta_dot, self.pendulum_cov = _corrected(theta, theta_dot, self.pendulum_cov,
+                                                         self.angle_var, angle)
+        x, x_dot, self.hand_cov = _corrected(x, x_dot, self.hand_cov, self.position_var,
+                                             position)
         self.state = (theta, theta_dot, x, x_dot)
         self.filter_time = measured_at
 

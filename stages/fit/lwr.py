@@ -113,7 +113,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         angles = X[:, self.used_[self.angular_]]
         self.sin_, self.cos_ = np.sin(angles), np.cos(angles)
         self.stored_ = X[:, self.used_]
-        n_linear, n_angular = int((~self.angular_).sum()), int(self.angular_.sum())
+        self.h_ = self.bandwidths_[self.used_]
+        self.linear_ = ~self.angular_
+        n_linear, n_angular = int(self.linear_.sum()), int(self.angular_.sum())
+        self.n_linear_, self.n_angular_ = n_linear, n_angular
         width = 1 + n_linear + 2 * n_angular
         if self.affine_:
             self.control_ = int(np.flatnonzero(self.used_ == self.affine_in)[0])
@@ -175,10 +178,11 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         so without the ridge, which mixes the reparametrised slopes at order `ridge`).
         """
         queries = np.atleast_2d(np.asarray(X, dtype=float))
-        used, angular = self.used_, self.angular_
-        h = self.bandwidths_[used]
+        used, angular, linear, h = self.used_, self.angular_, self.linear_, self.h_
         stored, y, stored_sin, stored_cos, mask = self._candidates(queries)
         at = queries[:, None, used]
+        q_angle = queries[:, used[angular]]
+        q_sin, q_cos = np.sin(q_angle), np.cos(q_angle)
         diff = stored - at
         diff[..., angular] = wrapped(diff[..., angular])
         z = diff / h
@@ -186,9 +190,9 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         within = distance2 <= self.cutoff**2
         w = np.where(within if mask is None else within & mask, np.exp(-0.5 * distance2), 0.0)
         a_h = h[angular]
-        features = [np.ones(z.shape[:2] + (1,)), z[..., ~angular],
-                    (stored_sin - np.sin(at[..., angular])) / a_h,
-                    (stored_cos - np.cos(at[..., angular])) / a_h]
+        features = [np.ones(z.shape[:2] + (1,)), z[..., linear],
+                    (stored_sin - q_sin[:, None, :]) / a_h,
+                    (stored_cos - q_cos[:, None, :]) / a_h]
         if self.affine_:
             # Products of the centred control with the other local features: the local model
             # is affine in the control, y ~ f(s) + g(s) u, with g varying across the kernel
@@ -213,19 +217,21 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         fitted_and_s = design @ solved  # (Q, K, 2): the fit at each point, and s_i
         residual = y - fitted_and_s[..., 0]
         s = fitted_and_s[..., 1]
-        moving = ((w * residual * s)[:, None, :] @ z)[:, 0, :] / h
-        n_linear, n_angular = int((~angular).sum()), int(angular.sum())
+        # sum_i w_i r_i s_i z_i (the moving weights' term) and sum_i w_i z_i (the support's
+        # gradient) in one product.
+        moving, support_moving = np.moveaxis(np.stack([w * residual * s, w], axis=1) @ z / h,
+                                             1, 0)
+        n_linear, n_angular = self.n_linear_, self.n_angular_
         slope = np.empty((len(queries), used.size))
-        slope[:, ~angular] = beta[:, 1:1 + n_linear] / h[~angular]
+        slope[:, linear] = beta[:, 1:1 + n_linear] / h[linear]
         b_sin = beta[:, 1 + n_linear:1 + n_linear + n_angular]
         b_cos = beta[:, 1 + n_linear + n_angular:1 + n_linear + 2 * n_angular]
-        q_angle = queries[:, used[angular]]
-        slope[:, angular] = (b_sin * np.cos(q_angle) - b_cos * np.sin(q_angle)) / a_h
+        slope[:, angular] = (b_sin * q_cos - b_cos * q_sin) / a_h
         gradient = np.zeros(queries.shape)
         gradient[:, used] = slope + moving
         support = w.sum(axis=1)
         support_gradient = np.zeros(queries.shape)
-        support_gradient[:, used] = (w[:, None, :] @ z)[:, 0, :] / h
+        support_gradient[:, used] = support_moving
         return LocalFit(value=beta[:, 0], gradient=gradient, support=support,
                         support_gradient=support_gradient)
 

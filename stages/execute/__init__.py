@@ -150,18 +150,23 @@ def execute(
 
     # All frames' vision noise in one draw: the same numbers, in the same order, as one draw
     # per frame.
-    noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m], (n_frames + 1, 2))
+    noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m],
+                       (n_frames + 1, 2)).tolist()
     delay = delay_steps * world.timestep
+    qpos, qvel = world.data.qpos, world.data.qvel
+    slider_q, slider_v, hinge_q, hinge_v, _ = world.addresses()
     # A necessary condition of the capture region, in plain floats, so that the full check
     # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
     # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
     near_upright = math.cos(settings.capture_angle) - 1e-9
     for k in range(n_frames + 1):
-        true_states[k] = world.state()
-        at_limit[k] = abs(true_states[k, 2]) >= limit
-        measured[k] = history[-1 - delay_steps]
-        measured[k] += noise[k]
-        estimator.update(t[k] - delay, measured[k])
+        # Plain floats where a frame's bookkeeping allows (the same numbers as world.state()).
+        x = float(qpos[slider_q])
+        true_states[k] = (qpos[hinge_q], qvel[hinge_v], x, qvel[slider_v])
+        at_limit[k] = abs(x) >= limit
+        (angle, position), (angle_noise, position_noise) = history[-1 - delay_steps], noise[k]
+        measured[k] = seen = (angle + angle_noise, position + position_noise)
+        estimator.update(t[k] - delay, seen)
         estimated[k] = estimator.estimate(t[k])
         if k == n_frames:
             break

@@ -169,7 +169,7 @@ class DelayedVisionEstimator:
         self.pendulum_cov = _propagated(self.pendulum_cov, pendulum_f, self.pendulum_noise)
         self.hand_cov = _propagated(self.hand_cov, (1.0, dt, 0.0, 1.0), self.hand_noise)
 
-    def update(self, measured_at: float, measurement: np.ndarray) -> None:
+    def update(self, measured_at: float, measurement: tuple[float, float] | np.ndarray) -> None:
         """Fold in one vision measurement (theta, x) taken at `measured_at`."""
         dt = measured_at - self.filter_time
         if dt > 0:

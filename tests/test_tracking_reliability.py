@@ -11,6 +11,7 @@ subprocesses of the Hydra app and the DVC report stage, real signals.
 
 from __future__ import annotations
 
+import contextlib
 import http.server
 import json
 import os
@@ -285,7 +286,27 @@ def test_tracking_uri_without_a_scheme_is_refused():
 # Interrupted jobs
 
 
-def _wait_for(condition: Any, proc: subprocess.Popen, what: str, timeout: float = 300) -> None:
+def _running_in_sqlite(db: Path) -> bool:
+    """Whether a run in the SQLite store is RUNNING, read straight from its table.
+
+    A job logs for a fraction of a second; MLflow's client takes about as long to answer a
+    search on a busy machine, and the signal then missed the logging (or never found it).
+    """
+    import sqlite3
+
+    if not db.exists():
+        return False
+    try:
+        with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True,
+                                                timeout=0.05)) as connection:
+            return connection.execute(
+                "SELECT 1 FROM runs WHERE status = 'RUNNING' LIMIT 1").fetchone() is not None
+    except sqlite3.OperationalError:  # the store's tables are still being created, or locked
+        return False
+
+
+def _wait_for(condition: Any, proc: subprocess.Popen, what: str, timeout: float = 300,
+              poll_s: float = 0.005) -> None:
     """Poll `condition()` until true; fail if the process ends first or time runs out."""
     deadline = time.monotonic() + timeout
     while not condition():
@@ -294,7 +315,7 @@ def _wait_for(condition: Any, proc: subprocess.Popen, what: str, timeout: float 
         if time.monotonic() > deadline:
             proc.kill()
             pytest.fail(f"no {what} within {timeout} s")
-        time.sleep(0.005)
+        time.sleep(poll_s)
 
 
 def _assert_interrupted(proc: subprocess.Popen, signum: int) -> None:
@@ -346,7 +367,8 @@ def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path
     proc = _start([f"hydra.run.dir={out}/job", *args])
     # The job creates the store before trial 1; only then may this process open it.
     _wait_for(lambda: list(out.glob(".job.staging.*/trials/1")), proc, "trial 1")
-    _wait_for(lambda: _runs(uri, "log", "attributes.status = 'RUNNING'"), proc, "a RUNNING run")
+    _wait_for(lambda: _running_in_sqlite(tmp_path / "mlflow.db"), proc, "a RUNNING run",
+              poll_s=0.001)
     proc.send_signal(signal.SIGTERM)
     _assert_interrupted(proc, signal.SIGTERM)
     runs = _runs(uri, "log")

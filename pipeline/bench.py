@@ -2,7 +2,8 @@
 
 The yardsticks are what a user would otherwise reach for, measured in the same process on the
 same problem: CasADi with IPOPT (multiple shooting, exact AD Hessians) for the plan, and bare
-`mujoco.mj_step` for the simulation. Timings are medians over repeats after a warm-up. Writes
+`mujoco.mj_step` for the simulation. Timings are medians over repeats after a warm-up, a
+method and its yardstick alternately (so both see the same load). Writes
 `outputs/bench.json` (or `--output`) and prints a table. CasADi is a benchmark-only extra:
 `pip install -e '.[bench]'`.
 
@@ -57,6 +58,20 @@ def timed(call: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[fl
         result = call()
         times.append(time.perf_counter() - begin)
     return statistics.median(times), result
+
+
+def timed_side_by_side(first: Callable[[], object], second: Callable[[], object],
+                       repeats: int) -> tuple[tuple[float, object], tuple[float, object]]:
+    """`timed` for two calls run alternately, so that both see the same load on the machine."""
+    results = [first(), second()]  # warm-up
+    times: tuple[list[float], list[float]] = ([], [])
+    for _ in range(repeats):
+        for i, call in enumerate((first, second)):
+            begin = time.perf_counter()
+            results[i] = call()
+            times[i].append(time.perf_counter() - begin)
+    return ((statistics.median(times[0]), results[0]),
+            (statistics.median(times[1]), results[1]))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -183,8 +198,8 @@ def bench_parametric(case: PlanningCase, name: str, repeats: int) -> dict:
     build_begin = time.perf_counter()
     solve, problem = ipopt_solver(case)
     build_s = time.perf_counter() - build_begin
-    ours_s, plan = timed(lambda: our_plan(case), repeats)
-    ipopt_s, (knots, ipopt_iterations, status) = timed(solve, repeats)
+    (ours_s, plan), (ipopt_s, (knots, ipopt_iterations, status)) = timed_side_by_side(
+        lambda: our_plan(case), solve, repeats)
     # Both costs by the same residual code, at each method's knots (IPOPT's states agree with
     # a rollout of its knots to its constraint tolerance).
     ours_cost, ipopt_cost = problem.cost(plan.knots), problem.cost(knots)
@@ -235,9 +250,9 @@ def bench_horizons(case: PlanningCase, horizons: tuple[int, ...], repeats: int) 
         demo = delayed(case.demo, frames)
         longer = dataclasses.replace(case, demo=demo, target=adjusted_target(demo, 0.0, 0.0),
                                      last_accel=demo.swing_accel)
-        seconds, plan = timed(lambda c=longer: our_plan(c), repeats)
         solve, _ = ipopt_solver(longer)
-        ipopt_s, _ = timed(solve, repeats)
+        (seconds, plan), (ipopt_s, _) = timed_side_by_side(lambda c=longer: our_plan(c), solve,
+                                                           repeats)
         result[f"plan_ms_horizon_{frames}"] = 1e3 * seconds
         result[f"plan_evaluations_horizon_{frames}"] = plan.iterations
         result[f"plan_ms_per_evaluation_horizon_{frames}"] = 1e3 * seconds / plan.iterations
@@ -332,10 +347,7 @@ def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
                                  capture_velocity=config.capture.velocity_rad_s,
                                  balance_s=config.success.hold_s + 1.5)
     world = build_world(config.robot)
-    seconds, record = timed(lambda: execute(config.robot, plan.accel, balance, settings,
-                                            steps.rng_for(config, steps.TRIAL_SEED, 2), world),
-                            repeats)
-    frames = record.t.size - 1
+    frames = plan.accel.size + int(round(settings.balance_s / FRAME_DT))
     physics_steps = frames * world.substeps
     model, data = world.model, world.data
 
@@ -346,7 +358,10 @@ def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
         for _ in range(physics_steps):
             step(model, data)
 
-    bare_s, _ = timed(bare, repeats)
+    (seconds, record), (bare_s, _) = timed_side_by_side(
+        lambda: execute(config.robot, plan.accel, balance, settings,
+                        steps.rng_for(config, steps.TRIAL_SEED, 2), world), bare, repeats)
+    assert record.t.size - 1 == frames
     executor_rate, bare_rate = physics_steps / seconds, physics_steps / bare_s
     return {"executor_trial_ms": 1e3 * seconds, "executor_frames": frames,
             "executor_frames_per_s": frames / seconds,

@@ -33,11 +33,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from pipeline.config import PROJECT_ROOT, Config, compose
-from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Target, TaskModel
+from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
 
 MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
                   "pip install -e '.[bench]'")
@@ -115,7 +116,7 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
 
 
 def our_plan(case: PlanningCase, target: Target | None = None,
-             demo: Demonstration | None = None):
+             demo: Demonstration | None = None) -> Plan:
     """The pipeline's planner on the case (optionally another target and demonstration)."""
     from pipeline.steps import planner_settings
     from stages.plan import plan_swing_up
@@ -124,7 +125,8 @@ def our_plan(case: PlanningCase, target: Target | None = None,
                          planner_settings(case.config), case.rows, case.last_accel)
 
 
-def ipopt_solver(case: PlanningCase):
+def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int, str]],
+                                              Any]:
     """CasADi/IPOPT multiple shooting on the identical Eq. 1 / Eq. 6 problem over the knots.
 
     Decision variables: the spline knots (bounded by the acceleration limit, as ours) and the

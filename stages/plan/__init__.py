@@ -281,7 +281,7 @@ def optimise_knots(
     knots0: np.ndarray,
     bound: float,
     max_iterations: int,
-):
+) -> tuple[np.ndarray, float, int]:
     """Least squares on the knots with an exact Jacobian: (knots, cost, iterations)."""
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 

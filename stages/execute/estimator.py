@@ -1,17 +1,26 @@
 """State estimation from delayed vision (§3): a Kalman filter that predicts over the delay.
 
-Vision reports (theta, x) at 60 Hz, each about `delay` old. An unscented Kalman filter
-(filterpy) with an idealised pendulum model, fixed during learning as in the paper, tracks the
-state at the measurement time; the estimate is then predicted forward over the delay with the
-hand accelerations already commanded, so the controller acts on the present state.
+Vision reports (theta, x) at 60 Hz, each about `delay` old. A Kalman filter with an idealised
+pendulum model, fixed during learning as in the paper, tracks the state at the measurement
+time; the estimate is then predicted forward over the delay with the hand accelerations
+already made, so the controller acts on the present state.
+
+The filter is written for this 4-state problem, in plain floats: the hand (x, x_dot) moves
+with the known hand acceleration whatever the pendulum does, and the pendulum's idealised
+dynamics depend on the hand only through that acceleration, so with block-diagonal process
+and measurement noise the covariance stays block-diagonal and the filter is exactly two
+2-state filters: an extended Kalman filter for (theta, theta_dot) and a linear one for
+(x, x_dot). filterpy's generic unscented filter on numpy arrays took most of a trial's time
+(about 0.13 of 0.15 s per trial, against 10 ms of physics); filterpy still gives the process
+noise (`Q_discrete_white_noise`).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
-from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter
-from scipy.linalg import block_diag
 
 from pipeline.vocabulary import FRAME_DT, GRAVITY
 
@@ -24,30 +33,105 @@ class CommandHistory:
     def __init__(self, n_frames: int) -> None:
         """Room for `n_frames` commands."""
         self.values = np.zeros(n_frames + 1)
+        self._floats = [0.0] * (n_frames + 1)  # the same, for the filter's per-substep reads
+
+    def set(self, frame: int, value: float) -> None:
+        """Record the command of one frame."""
+        self.values[frame] = value
+        self._floats[frame] = float(value)
 
     def at(self, t: float) -> float:
         """The command acting at time t (piecewise constant over frames)."""
-        frame = int(np.floor(t / FRAME_DT + 1e-9))
-        return float(self.values[frame]) if 0 <= frame < self.values.size else 0.0
+        frame = math.floor(t / FRAME_DT + 1e-9)
+        return self._floats[frame] if 0 <= frame < len(self._floats) else 0.0
+
+
+def _integrate(state: tuple[float, float, float, float], t0: float, t1: float, length: float,
+               commands: CommandHistory, jacobian: bool = False):
+    """The idealised pendulum on the moving hand from t0 to t1 (symplectic Euler, 1/300 s).
+
+    Returns the state and, with `jacobian`, d (theta, theta_dot)(t1) / d (theta, theta_dot)(t0)
+    as (a, b, c, d) of the 2x2 matrix [[a, b], [c, d]]. The command of each substep is that of
+    the frame holding its midpoint (as `CommandHistory.at`), looked up once per frame: this
+    loop runs some 40 substeps per 60 Hz frame and is most of the filter's time.
+    """
+    n = max(0, int(round((t1 - t0) / FRAME_DT * SUBSTEPS_PER_FRAME)))
+    h = FRAME_DT / SUBSTEPS_PER_FRAME
+    theta, theta_dot, x, x_dot = state
+    a, b, c, d = 1.0, 0.0, 0.0, 1.0
+    if n == 0:
+        return (theta, theta_dot, x, x_dot), (a, b, c, d)
+    sin, cos = math.sin, math.cos
+    floats = commands._floats
+    per = SUBSTEPS_PER_FRAME
+    first = t0 / FRAME_DT + 1e-9  # substep i acts in frame floor(first + (i + 0.5) / per)
+    frame = math.floor(first + 0.5 / per)
+    # The first substep of the next frame; after it, every `per` substeps start a frame.
+    begin, end = 0, min(n, math.ceil(per * (frame + 1 - first) - 0.5))
+    h_g = h * GRAVITY / length
+    while begin < n:
+        u = floats[frame] if 0 <= frame < len(floats) else 0.0
+        h_u = h * u / length
+        if jacobian:
+            for _ in range(end - begin):
+                s, co = sin(theta), cos(theta)
+                # One step: theta_dot' = theta_dot + h k, theta' = theta + h theta_dot', with
+                # h k' = slope; its matrix [[1 + h slope, h], [slope, 1]] times the product.
+                slope = h_g * co - h_u * s
+                a, b, c, d = (a + h * (c + slope * a), b + h * (d + slope * b),
+                              c + slope * a, d + slope * b)
+                theta_dot += h_g * s + h_u * co
+                theta += h * theta_dot
+        else:
+            for _ in range(end - begin):
+                theta_dot += h_g * sin(theta) + h_u * cos(theta)
+                theta += h * theta_dot
+        # The hand over those substeps, in closed form (constant acceleration).
+        span = (end - begin) * h
+        x += span * x_dot + 0.5 * span * span * u
+        x_dot += span * u
+        begin, end, frame = end, min(n, end + per), frame + 1
+    return (theta, theta_dot, x, x_dot), (a, b, c, d)
 
 
 def ideal_propagate(state: np.ndarray, t0: float, t1: float, length: float,
                     commands: CommandHistory) -> np.ndarray:
     """Integrate the idealised pendulum on the commanded hand from t0 to t1 (symplectic Euler)."""
-    n = max(0, int(round((t1 - t0) / FRAME_DT * SUBSTEPS_PER_FRAME)))
-    h = FRAME_DT / SUBSTEPS_PER_FRAME
-    theta, theta_dot, x, x_dot = state
-    for i in range(n):
-        u = commands.at(t0 + (i + 0.5) * h)
-        theta_dot += h * (GRAVITY * np.sin(theta) + u * np.cos(theta)) / length
-        theta += h * theta_dot
-        x += h * x_dot + 0.5 * h * h * u
-        x_dot += h * u
-    return np.array([theta, theta_dot, x, x_dot])
+    moved, _ = _integrate(tuple(float(v) for v in state), t0, t1, length, commands)
+    return np.array(moved)
+
+
+Covariance2 = tuple[float, float, float]  # (p00, p01, p11) of a symmetric 2x2 covariance
+
+
+def _propagated(cov: Covariance2, f: tuple[float, float, float, float],
+                noise: Covariance2) -> Covariance2:
+    """F P F^T + Q for one 2-state block, F = [[a, b], [c, d]]."""
+    p00, p01, p11 = cov
+    a, b, c, d = f
+    r00, r01 = a * p00 + b * p01, a * p01 + b * p11  # first row of F P
+    r10, r11 = c * p00 + d * p01, c * p01 + d * p11  # second row
+    return (r00 * a + r01 * b + noise[0], r00 * c + r01 * d + noise[1],
+            r10 * c + r11 * d + noise[2])
+
+
+def _corrected(position: float, velocity: float, cov: Covariance2, variance: float,
+               measured: float) -> tuple[float, float, Covariance2]:
+    """The Kalman measurement update of one 2-state block whose first state is measured."""
+    p00, p01, p11 = cov
+    s = p00 + variance
+    k0, k1 = p00 / s, p01 / s
+    innovation = measured - position
+    return (position + k0 * innovation, velocity + k1 * innovation,
+            (p00 - k0 * p00, p01 - k0 * p01, p11 - k1 * p01))
 
 
 class DelayedVisionEstimator:
-    """UKF on delayed (theta, x) measurements with forward prediction over the delay."""
+    """Kalman filter on delayed (theta, x) measurements with forward prediction over the delay.
+
+    The pendulum's covariance is (p_tt, p_td, p_dd) over (theta, theta_dot), the hand's
+    (q_xx, q_xv, q_vv) over (x, x_dot): the two blocks of the 4x4 covariance (see the module).
+    """
 
     def __init__(self, start: np.ndarray, length: float, delay: float, angle_noise: float,
                  position_noise: float, angular_accel_noise: float, accel_noise: float,
@@ -55,34 +139,55 @@ class DelayedVisionEstimator:
         """Start from a known state (the pendulum hanging at rest before the trial)."""
         self.length, self.delay, self.commands = length, delay, commands
         self.predict_forward = predict_forward
-        points = MerweScaledSigmaPoints(4, alpha=0.3, beta=2.0, kappa=0.0)
-        self.ukf = UnscentedKalmanFilter(
-            dim_x=4, dim_z=2, dt=FRAME_DT, hx=lambda s: s[[0, 2]],
-            fx=lambda s, dt, t0: ideal_propagate(s, t0, t0 + dt, length, commands),
-            points=points,
-        )
-        self.ukf.x = np.asarray(start, dtype=float).copy()
-        self.ukf.P = np.diag([1e-4, 1e-3, 1e-6, 1e-5])
-        self.ukf.Q = block_diag(
-            Q_discrete_white_noise(2, dt=FRAME_DT, var=angular_accel_noise**2),
-            Q_discrete_white_noise(2, dt=FRAME_DT, var=accel_noise**2),
-        )
-        self.ukf.R = np.diag([max(angle_noise, 1e-4) ** 2, max(position_noise, 1e-5) ** 2])
+        self.state = tuple(float(v) for v in start)
+        self.pendulum_cov = (1e-4, 0.0, 1e-3)
+        self.hand_cov = (1e-6, 0.0, 1e-5)
+        q_pendulum = Q_discrete_white_noise(2, dt=FRAME_DT, var=angular_accel_noise**2)
+        q_hand = Q_discrete_white_noise(2, dt=FRAME_DT, var=accel_noise**2)
+        self.pendulum_noise = (q_pendulum[0, 0], q_pendulum[0, 1], q_pendulum[1, 1])
+        self.hand_noise = (q_hand[0, 0], q_hand[0, 1], q_hand[1, 1])
+        self.angle_var = max(angle_noise, 1e-4) ** 2
+        self.position_var = max(position_noise, 1e-5) ** 2
         self.filter_time = -delay  # the filter's state is at this time (the latest measurement)
 
-    def update(self, measured_at: float, measurement: np.ndarray) -> None:
-        """Fold in one vision measurement taken at `measured_at`."""
+    @property
+    def x(self) -> np.ndarray:
+        """The filter's state (theta, theta_dot, x, x_dot) at `filter_time`."""
+        return np.array(self.state)
+
+    @property
+    def P(self) -> np.ndarray:  # noqa: N802 (the usual name of a Kalman covariance)
+        """The filter's 4x4 covariance at `filter_time` (block-diagonal)."""
+        (ptt, ptd, pdd), (qxx, qxv, qvv) = self.pendulum_cov, self.hand_cov
+        return np.array([[ptt, ptd, 0, 0], [ptd, pdd, 0, 0], [0, 0, qxx, qxv], [0, 0, qxv, qvv]])
+
+    def predict(self, dt: float) -> None:
+        """Time update over dt: the state by the idealised model, P <- F P F^T + Q per block."""
+        self.state, pendulum_f = _integrate(self.state, self.filter_time,
+                                            self.filter_time + dt, self.length, self.commands,
+                                            jacobian=True)
+        self.pendulum_cov = _propagated(self.pendulum_cov, pendulum_f, self.pendulum_noise)
+        self.hand_cov = _propagated(self.hand_cov, (1.0, dt, 0.0, 1.0), self.hand_noise)
+
+    def update(self, measured_at: float, measurement: tuple[float, float] | np.ndarray) -> None:
+        """Fold in one vision measurement (theta, x) taken at `measured_at`."""
         dt = measured_at - self.filter_time
         if dt > 0:
-            self.ukf.predict(dt=dt, t0=self.filter_time)
+            self.predict(dt)
+        theta, theta_dot, x, x_dot = self.state
+        angle, position = float(measurement[0]), float(measurement[1])
         # Angles are unwrapped: take the measurement branch nearest the prediction.
-        z = np.array(measurement, dtype=float)
-        z[0] += 2 * np.pi * np.round((self.ukf.x[0] - z[0]) / (2 * np.pi))
-        self.ukf.update(z)
+        angle += 2 * math.pi * round((theta - angle) / (2 * math.pi))
+        theta, theta_dot, self.pendulum_cov = _corrected(theta, theta_dot, self.pendulum_cov,
+                                                         self.angle_var, angle)
+        x, x_dot, self.hand_cov = _corrected(x, x_dot, self.hand_cov, self.position_var,
+                                             position)
+        self.state = (theta, theta_dot, x, x_dot)
         self.filter_time = measured_at
 
     def estimate(self, now: float) -> np.ndarray:
         """The state at `now`: predicted forward over the delay, or the delayed estimate."""
         if not self.predict_forward:
-            return self.ukf.x.copy()
-        return ideal_propagate(self.ukf.x, self.filter_time, now, self.length, self.commands)
+            return np.array(self.state)
+        moved, _ = _integrate(self.state, self.filter_time, now, self.length, self.commands)
+        return np.array(moved)

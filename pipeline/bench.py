@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.config import PROJECT_ROOT, Config, compose
+from pipeline.config import PROJECT_ROOT, Config, compose, project_commit
 from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
 
 MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
@@ -474,13 +474,8 @@ def table(results: dict) -> str:
 
 def machine() -> dict:
     """Date, machine and commit of a benchmark run."""
-    try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=PROJECT_ROOT,
-                                capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = None
     return {"date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "cores": os.cpu_count(),
-            "machine": platform.processor() or platform.machine(), "commit": commit,
+            "machine": platform.processor() or platform.machine(), "commit": project_commit(),
             "python": platform.python_version()}
 
 

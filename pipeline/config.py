@@ -19,6 +19,18 @@ from pipeline.vocabulary import LWR_INPUTS, InputError
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
 
+def project_commit() -> str | None:
+    """The project's git commit (short hash), None outside a repository."""
+    import subprocess
+
+    try:
+        done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=PROJECT_ROOT,
+                              capture_output=True, text=True, timeout=10, check=True)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout.strip() or None
+
+
 def _positive(name: str, value: float) -> None:
     """Reject a value that must be strictly positive."""
     if not value > 0:

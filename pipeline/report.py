@@ -24,7 +24,6 @@ import math
 import os
 import shutil
 import statistics
-import subprocess
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -32,7 +31,7 @@ from datetime import date
 from pathlib import Path
 
 from pipeline import io
-from pipeline.config import PROJECT_ROOT
+from pipeline.config import PROJECT_ROOT, project_commit
 from pipeline.errors import exit_on_input_error
 from pipeline.vocabulary import InputError
 
@@ -55,8 +54,10 @@ class Job:
     flat: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        """Flatten the config once (dot keys) for grouping and selection."""
-        self.flat = dict(_flatten(self.summary["config"]))
+        """Flatten the config once (dot keys, as MLflow params) for grouping and selection."""
+        from pipeline.tracking import flatten
+
+        self.flat = dict(flatten(self.summary["config"]))
 
     @property
     def seed(self) -> int:
@@ -109,15 +110,6 @@ class Configuration:
             return abs(value - middle)
 
         return min(self.jobs, key=lambda job: (distance(job), job.seed))
-
-
-def _flatten(config: dict, prefix: str = ""):
-    """The nested config as (dot.key, value) pairs; lists become JSON text."""
-    for key, value in config.items():
-        if isinstance(value, dict):
-            yield from _flatten(value, f"{prefix}{key}.")
-        else:
-            yield f"{prefix}{key}", json.dumps(value) if isinstance(value, list) else value
 
 
 # ---------------------------------------------------------------------------------------------
@@ -541,16 +533,6 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
     io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 
-def _commit() -> str:
-    """The project's git commit, or 'unknown' outside a repository."""
-    try:
-        done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=PROJECT_ROOT,
-                              capture_output=True, text=True, timeout=10, check=False)
-    except OSError:
-        return "unknown"
-    return done.stdout.strip() or "unknown"
-
-
 def write_report(jobs: list[Job], out: Path, source: str) -> Path:
     """Write report.md and its images into `out` (replacing it whole); return report.md."""
     configurations = group(jobs)
@@ -574,7 +556,7 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
     parts = [
         "# Robot learning from demonstration: our runs beside Atkeson & Schaal (1997)",
         f"Source: `{source}`, {n_jobs} jobs in {len(configurations)} configurations. "
-        f"Written {date.today().isoformat()} at commit {_commit()}.",
+        f"Written {date.today().isoformat()} at commit {project_commit() or 'unknown'}.",
         "## Trials to success",
         "The trial on which the pendulum was first swung up and balanced, over the seeds run. "
         "The median counts a seed that never succeeded as later than any trial.",

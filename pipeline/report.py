@@ -46,12 +46,11 @@ PAPER_TABLE_1 = {1: (None, None, None), 2: (0.0063, 0.5546, 0.0), 3: (0.0082, 0.
 
 @dataclass
 class Job:
-    """One finished job: its summary.json, its learning figure if any, where it came from."""
+    """One finished job: its summary.json and its learning figure, if any."""
 
     summary: dict
     figure: Path | None
-    origin: str
-    flat: dict = field(default_factory=dict)
+    flat: dict = field(init=False)
 
     def __post_init__(self) -> None:
         """Flatten the config once (dot keys, as MLflow params) for grouping and selection."""
@@ -126,7 +125,7 @@ def job_at(folder: Path) -> Job:
     if not isinstance(summary, dict) or "config" not in summary or "trials" not in summary:
         raise InputError(f"{path}: not a job summary (expected keys config and trials)")
     figure = path.parent / "figures" / "learning.png"
-    return Job(summary, figure if figure.exists() else None, str(path.parent))
+    return Job(summary, figure if figure.exists() else None)
 
 
 def jobs_from_folder(folder: Path) -> list[Job]:
@@ -172,7 +171,7 @@ def jobs_from_mlflow(experiment: str, uri: str, download_to: Path) -> list[Job]:
                                              dst_path=str(target), tracking_uri=uri))
         except Exception:  # noqa: BLE001 - the figure is optional
             figure = None
-        jobs.append(Job(io.read_json(summary_path), figure, f"run {run.info.run_id}"))
+        jobs.append(Job(io.read_json(summary_path), figure))
     return jobs
 
 
@@ -220,8 +219,8 @@ def group(jobs: list[Job]) -> list[Configuration]:
             first = next(iter(by_seed.values()))
             choices = {k: first.flat.get(k) for k in CHOICES}
             differences = {k: first.flat.get(k) for k in varying}
-            label = " ".join(f"{k.split('.')[0]}={choices[k]}" for k in CHOICES)
-            if len(variants) > 1:
+            label = _choices_label(choices, CHOICES)
+            if len(variants) > 1:  # named by their differences, or numbered if there are many
                 label += (" [" + ", ".join(f"{k}={_short(v)}" for k, v in differences.items())
                           + "]" if len(varying) <= 2 else f" (variant {number})")
             configurations.append(Configuration((choices_key, variant_key), label, choices,
@@ -231,6 +230,11 @@ def group(jobs: list[Job]) -> list[Configuration]:
                                        str(c.choices["model.kind"]),
                                        ADJUST_ORDER.get(str(c.choices["adjust.strategy"]), 9)))
     return configurations  # (a stable sort: variants in the order they first ran)
+
+
+def _choices_label(choices: dict, keys: tuple[str, ...]) -> str:
+    """A configuration's name from its choices, e.g. `robot=drag demo=two_pump`."""
+    return " ".join(f"{k.split('.')[0]}={choices[k]}" for k in keys)
 
 
 def _short(value, width: int = 40) -> str:
@@ -246,6 +250,11 @@ def _short(value, width: int = 40) -> str:
 def _trials_text(value: int | None) -> str:
     """A trial count, '–' for no success."""
     return "–" if value is None else str(value)
+
+
+def _median_trials_text(middle: float | None) -> str:
+    """A median trial to success as measured (5.5 stays 5.5), '–' for never."""
+    return "–" if middle is None else f"{middle:g}"
 
 
 def _range_text(values: list[float | int | None], digits: int = 0) -> str:
@@ -288,7 +297,7 @@ def _success_measure(paper_trial: int | None) -> Callable[[Configuration], tuple
         outcomes = config.outcomes()
         ok = sum(v is not None for v in outcomes)
         middle = config.median()
-        ours = (f"median {'–' if middle is None else format(middle, 'g')}"
+        ours = (f"median {_median_trials_text(middle)}"
                 f" (range {_range_text(outcomes)}), {ok}/{len(outcomes)} succeed by trial "
                 f"{config.max_trials}")
         if paper_trial is None:
@@ -419,8 +428,8 @@ def pooled(configurations: list[Configuration], keys: tuple[str, ...]) -> list[C
     for c in configurations:
         key = tuple(str(c.choices[k]) for k in keys)
         if key not in merged:
-            label = " ".join(f"{k.split('.')[0]}={c.choices[k]}" for k in keys)
-            merged[key] = Configuration(key, label, {k: c.choices[k] for k in keys}, [])
+            merged[key] = Configuration(key, _choices_label(c.choices, keys),
+                                        {k: c.choices[k] for k in keys}, [])
         seeds = {j.seed for j in merged[key].jobs}
         merged[key].jobs += [j for j in c.jobs if j.seed not in seeds]
     for c in merged.values():
@@ -446,7 +455,7 @@ def success_table(configurations: list[Configuration]) -> str:
         outcomes = c.outcomes()
         middle = c.median()
         rows.append([c.label, str(len(c.jobs)), f"{sum(v is not None for v in outcomes)}",
-                     "–" if middle is None else f"{middle:g}",
+                     _median_trials_text(middle),
                      _range_text(outcomes),
                      " ".join(f"{j.seed}:{_trials_text(j.trials_to_success)}" for j in c.jobs)])
     return _table(["configuration", "seeds", "succeeded", "median", "range",
@@ -455,7 +464,7 @@ def success_table(configurations: list[Configuration]) -> str:
 
 def variants_text(configurations: list[Configuration]) -> list[str]:
     """The settings of each numbered variant (configurations that differ in many settings)."""
-    numbered = [c for c in configurations if c.label.endswith(")") and c.differences]
+    numbered = [c for c in configurations if len(c.differences) > 2]  # see `group`
     if not numbered:
         return []
     rows = [[c.label, ", ".join(f"{k}={_short(v, 60)}" for k, v in c.differences.items())]
@@ -477,7 +486,7 @@ def claims_table(configurations: list[Configuration]) -> str:
     return _table(["result", "paper", "our configuration", "ours", "difference"], rows)
 
 
-def table_1(configurations: list[Configuration]) -> list[tuple[Configuration, str]]:
+def table_1(configurations: list[Configuration]) -> list[str]:
     """Table 1 analogues: a1, a2, Δθ per trial of each parametric two-pump Δθ configuration."""
     found = matching(configurations, {"demo.name": "two_pump", "model.kind": "parametric",
                                       "adjust.strategy": "delta_theta"})
@@ -494,7 +503,7 @@ def table_1(configurations: list[Configuration]) -> list[tuple[Configuration, st
                          t.get("stall_reasons") or ""])
         text = _table(["trial", "a1", "paper a1", "a2", "paper a2", "Δθ", "paper Δθ", "outcome",
                        "highest point", "stall recorded"], rows)
-        tables.append((c, f"{c.label}, seed {job.seed} (the median job):\n\n{text}"))
+        tables.append(f"{c.label}, seed {job.seed} (the median job):\n\n{text}")
     return tables
 
 
@@ -571,7 +580,7 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
         parts.append("## Table 1: model parameters and shifts of the final position")
         parts.append("The paper's Table 1 is one run (parametric, two-pump, Δθ search from "
                      "trial 4, success on trial 5); ours is the job of the median seed.")
-        parts += [text for _, text in tables]
+        parts += tables
     figures = []
     for name, what, select in FIGURES:
         # One per robot: the first configuration in the paper's order (no adjustment first).

@@ -44,7 +44,7 @@ def test_trials_to_success_median_counts_a_failed_seed_as_never(tmp_path):
     """Median and range over seeds: a seed without success is later than any trial."""
     one = [_summary(s, t, t or 8, ["demo=one_pump"]) for s, t in enumerate([2, 3, None])]
     two = [_summary(s, t, t or 8, ["demo=two_pump"]) for s, t in enumerate([None, None, 4])]
-    configurations = report.group([report.Job(s, None, "test") for s in one + two])
+    configurations = report.group([report.Job(s, None) for s in one + two])
     by_demo = {c.choices["demo.name"]: c for c in configurations}
     assert by_demo["one_pump"].median() == 3 and by_demo["two_pump"].median() is None
     table = report.success_table(configurations)
@@ -56,7 +56,7 @@ def test_trials_to_success_median_counts_a_failed_seed_as_never(tmp_path):
 def test_configurations_are_named_by_the_settings_that_vary():
     """Jobs differing in a setting beyond the four choices form their own configurations."""
     jobs = [report.Job(_summary(s, 4, 4, ["robot=drag", f"robot.pendulum.air_density_kg_m3={d}"]),
-                       None, "test") for d in (9.0, 10.0) for s in (0, 1)]
+                       None) for d in (9.0, 10.0) for s in (0, 1)]
     configurations = report.group(jobs)
     assert len(configurations) == 2 and all(len(c.jobs) == 2 for c in configurations)
     assert {c.label.split(" [")[1] for c in configurations} == {
@@ -70,7 +70,7 @@ def test_paper_claims_state_the_difference():
     jobs += [_summary(s, 4, 4, ["demo=two_pump", "robot=drag"], [0, 0, 0, 0.5]) for s in range(3)]
     jobs += [_summary(s, None, 8, ["demo=two_pump", "robot=drag", "adjust=none"])
              for s in range(3)]
-    table = report.claims_table(report.group([report.Job(s, None, "test") for s in jobs]))
+    table = report.claims_table(report.group([report.Job(s, None) for s in jobs]))
     rows = {line.split(" | ")[0].lstrip("| "): line for line in table.splitlines()}
     assert "same trial as the paper" in rows["One-pump, parametric model: swing-up succeeds "
                                             "(Figure 5)"]

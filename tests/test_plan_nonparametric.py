@@ -9,11 +9,13 @@ import pytest
 
 from pipeline import io
 from pipeline.steps import local_model_settings, planner_settings
+from pipeline.vocabulary import TaskModel
 from stages.fit import fit_nonparametric
 from stages.plan import (
     DataSupport,
     adjusted_target,
     knot_basis,
+    plan_problem,
     plan_swing_up,
     rollout,
     support_residuals,
@@ -21,6 +23,7 @@ from stages.plan import (
 )
 
 START = np.array([-np.pi, 0.0, 0.0, 0.0])
+EQ1 = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57)
 
 
 @pytest.fixture(scope="module")
@@ -107,3 +110,35 @@ def test_the_support_term_keeps_the_plan_where_the_model_has_data(config, demo, 
         run = rollout(theta_dot_model(lwr_model, database), START, plan.accel)
         lowest[weight] = run.support.min()
     assert lowest[1e4] > lowest[0.0]
+
+
+@pytest.mark.parametrize("kind", ["parametric", "nonparametric"])
+def test_the_solvers_compressed_system_is_the_plans_least_squares(config, demo, lwr_model,
+                                                                  database, kind):
+    # Every term on: workspace (the knots pushed out), data support, step trust region.
+    settings = replace(planner_settings(config), step_weight=0.5,
+                       support=DataSupport(weight=100.0, min_relative=2.0))
+    model = lwr_model if kind == "nonparametric" else EQ1
+    problem = plan_problem(model, adjusted_target(demo, 0.0, 0.0), demo, START, settings,
+                           database, 0.8 * demo.swing_accel)
+    knots = 1.6 * problem.seed
+    residuals, jacobian = problem.residuals_and_jacobian(knots)
+    # The local models' kernel is cut off at 4 bandwidths: central differences see its steps.
+    step, tolerance = (1e-5, 1e-3) if kind == "nonparametric" else (1e-6, 1e-5)
+    for j in range(knots.size):
+        dq = np.zeros_like(knots)
+        dq[j] = step
+        numeric = (problem.residuals_and_jacobian(knots + dq)[0]
+                   - problem.residuals_and_jacobian(knots - dq)[0]) / (2 * step)
+        np.testing.assert_allclose(jacobian[:, j], numeric, rtol=tolerance,
+                                   atol=tolerance * np.abs(numeric).max())
+    small, small_jacobian = problem.system(knots)
+    assert small.shape == (knots.size + 1,) and small_jacobian.shape == (knots.size + 1, knots.size)
+    # The same cost, gradient and Gauss-Newton matrix: the solver's steps are the same.
+    assert small @ small == pytest.approx(residuals @ residuals, rel=1e-12)
+    gradient = jacobian.T @ residuals
+    np.testing.assert_allclose(small_jacobian.T @ small, gradient,
+                               atol=1e-9 * np.abs(gradient).max())
+    gauss_newton = jacobian.T @ jacobian
+    np.testing.assert_allclose(small_jacobian.T @ small_jacobian, gauss_newton,
+                               atol=1e-9 * np.abs(gauss_newton).max())

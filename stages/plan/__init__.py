@@ -4,7 +4,8 @@ The hand acceleration is a cubic spline through knots (scipy); the cost is Eq. 6
 deviation of a rollout of the learned model from the (adjusted) demonstration plus effort; the
 knots start from the demonstrated hand motion and are adjusted by a gradient-based least-squares
 method (scipy.optimize.least_squares, trust-region Gauss-Newton/Levenberg-Marquardt) with the
-exact Jacobian from forward sensitivities through the rollout. Trial 1 imitates instead.
+exact Jacobian from forward sensitivities through the rollout, the system compressed to one row
+per knot (plus one) first. Trial 1 imitates instead.
 """
 
 from __future__ import annotations
@@ -276,31 +277,51 @@ def _blas_threads() -> ThreadpoolController:
     return ThreadpoolController()
 
 
+def compressed(residuals: np.ndarray, jacobian: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The least-squares system (r, J) reduced to K + 1 rows by a QR factorisation of [J r].
+
+    [J r] = Q R gives residuals R[:, K] and Jacobian R[:, :K] with the same squared sum,
+    J^T r, J^T J and column norms as (r, J): a trust-region solver's Gauss-Newton model and
+    steps are the same (to rounding), but its SVD is of a (K + 1) x K matrix.
+    """
+    factor = np.linalg.qr(np.column_stack([jacobian, residuals]), mode="r")
+    return factor[:, -1], factor[:, :-1]
+
+
 def optimise_knots(
-    residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    system: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     knots0: np.ndarray,
     bound: float,
     max_iterations: int,
 ) -> tuple[np.ndarray, float, int]:
-    """Least squares on the knots with an exact Jacobian: (knots, cost, iterations)."""
+    """Least squares on the knots with an exact Jacobian (§6.1): (knots, cost, iterations).
+
+    scipy's trust-region reflective method, the knots in their box; `system(q)` gives
+    residuals and Jacobian (any system with the cost's squared sum, gradient and Gauss-Newton
+    matrix, such as `PlanProblem.system`).
+    """
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
     def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         key = q.tobytes()
         if key not in cache:
             cache.clear()
-            cache[key] = residuals_and_jacobian(q)
+            cache[key] = system(q)
         return cache[key]
 
-    # One BLAS thread: the solver's SVDs are of tall, thin Jacobians, which threads do not
-    # speed up, and with 2 threads per process on 2 busy cores (a sweep's 2 workers) each SVD
-    # took 20-100 times longer (measured: 1804 x 51, 5 ms single-threaded, 0.48 s with 2).
-    with _blas_threads().limit(limits=1, user_api="blas"):
-        result = least_squares(
-            lambda q: evaluate(q)[0], np.clip(knots0, -bound, bound),
-            jac=lambda q: evaluate(q)[1], bounds=(-bound, bound), method="trf", x_scale="jac",
-            max_nfev=max_iterations,
-        )
+    # x_scale 1, a trust region of the same size for every knot: the knots are one quantity
+    # (the hand's acceleration, one bound). Scaling by the Jacobian's columns (Moré's "jac")
+    # shrinks the steps of the knots with large columns, on a long horizon the early ones,
+    # whose effect accumulates over all later frames: 36 evaluations instead of 22 at 300
+    # frames, 19 instead of 16 for the nonparametric plan, about the same at 47-77 frames.
+    # ftol 1e-6 (scipy: 1e-8): the last evaluations changed the cost by less than that
+    # relative amount (measured: 2e-7 on the two-pump problem, 1e-8 on the others; the hand
+    # acceleration by at most 0.011 m/s^2), and cost 5 of 49 on the two-pump problem.
+    result = least_squares(
+        lambda q: evaluate(q)[0], np.clip(knots0, -bound, bound),
+        jac=lambda q: evaluate(q)[1], bounds=(-bound, bound), method="trf", x_scale=1.0,
+        ftol=1e-6, max_nfev=max_iterations,
+    )
     return result.x, float(2 * result.cost), int(result.nfev)
 
 
@@ -309,8 +330,10 @@ class PlanProblem:
     """Eq. 6 least squares on the spline knots, as `plan_swing_up` solves it.
 
     `residuals_and_jacobian(q)` gives the residuals whose squared sum is the cost at knots q
-    and their exact Jacobian; `seed` is the demonstration's hand motion as knots; `basis` maps
-    knots to per-frame accelerations; `bound` is the knots' box (the acceleration limit).
+    and their exact Jacobian, `system(q)` the same least squares compressed to K + 1 rows
+    (what the solver sees: same cost, gradient and Gauss-Newton matrix); `seed` is the
+    demonstration's hand motion as knots; `basis` maps knots to per-frame accelerations;
+    `bound` is the knots' box (the acceleration limit).
     """
 
     predict: ThetaDotModel
@@ -319,6 +342,7 @@ class PlanProblem:
     seed: np.ndarray
     bound: float
     residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+    system: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
     def cost(self, knots: np.ndarray) -> float:
         """The cost at `knots` (the squared sum of the residuals)."""
@@ -331,13 +355,24 @@ def plan_problem(
     settings: PlannerSettings, rows: np.ndarray | None = None,
     last_accel: np.ndarray | None = None,
 ) -> PlanProblem:
-    """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots."""
+    """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots.
+
+    The residuals are Eq6Weights.residuals' (per frame theta, theta_dot, x, x_dot, then the
+    transition state, then the effort), the workspace term, the data-support term and the
+    step term. Those of the hand's tracking, the effort and the step are affine in the knots
+    (the hand moves with the planned acceleration whatever the model says): their Jacobian
+    is constant and factorised once; each evaluation computes and factorises only the rest
+    (the pendulum's, the workspace and data-support terms).
+    """
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
     _, basis = knot_basis(n, settings.knot_spacing_frames)
     seed = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
+    start = np.asarray(start, dtype=float)
     limit = settings.workspace_m - settings.workspace_margin_m
     ws = np.sqrt(settings.workspace_weight)
+    reward = settings.reward
+    root_state, root_transition = np.sqrt(reward.state), np.sqrt(reward.transition)
     stepping = settings.step_weight > 0 and last_accel is not None
     if stepping:
         last = np.asarray(last_accel, dtype=float)
@@ -345,33 +380,64 @@ def plan_problem(
             raise ValueError(f"last_accel has shape {last.shape}: expected ({n},)")
         step_scale = np.sqrt(settings.step_weight)
 
-    def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """All residuals, the Jacobian of those not affine in q (in order), the sensitivities."""
         accel = basis @ q
         run = rollout(predict, start, accel, basis)
         states, sens = run.states, run.sensitivities
-        reward = settings.reward
-        tracked = reward.residuals(states, accel, target.states)
         stop, d_stop = stopping_point(states[1:], settings.braking_accel)
         excess = np.abs(stop) - limit
         beyond = excess > 0
-        workspace = ws * np.where(beyond, excess, 0.0)
-        jac_states = sens[1:] * np.sqrt(reward.state)[None, :, None]
-        jac_terminal = sens[-1] * np.sqrt(reward.transition)[:, None]
-        jac_effort = basis * np.sqrt(reward.control)
-        jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
-        jac_workspace = ws * (beyond * np.sign(stop))[:, None] * jac_stop
         support, jac_support = support_residuals(run, settings.support)
-        residuals = [tracked, workspace, support]
-        jacobian = [jac_states.reshape(-1, q.size), jac_terminal, jac_effort, jac_workspace,
-                    jac_support]
+        residuals = [reward.residuals(states, accel, target.states),
+                     ws * np.where(beyond, excess, 0.0), support]
         if stepping:
             residuals.append(step_scale * (accel - last))
-            jacobian.append(step_scale * basis)
-        return np.concatenate(residuals), np.vstack(jacobian)
+        jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
+        jacobian = np.vstack([(sens[1:, :2] * root_state[:2, None]).reshape(-1, q.size),
+                              sens[-1, :2] * root_transition[:2, None],
+                              ws * (beyond * np.sign(stop))[:, None] * jac_stop, jac_support])
+        return np.concatenate(residuals), jacobian, sens
 
-    return PlanProblem(predict=predict, start=np.asarray(start, dtype=float), basis=basis,
-                       seed=seed, bound=settings.accel_limit,
-                       residuals_and_jacobian=residuals_and_jacobian)
+    residuals, _, sens = evaluate(seed)
+    affine_rows = [(sens[1:, 2:] * root_state[2:, None]).reshape(-1, seed.size),
+                   sens[-1, 2:] * root_transition[2:, None], basis * np.sqrt(reward.control)]
+    hand = np.zeros((n + 1, 4), dtype=bool)
+    hand[:, 2:] = True
+    affine = np.r_[hand.ravel(), np.ones(n, bool), np.zeros(residuals.size - 5 * n - 4, bool)]
+    if stepping:
+        affine_rows.append(step_scale * basis)
+        affine[-n:] = True
+    affine_jacobian = np.vstack(affine_rows)
+    affine_gram = affine_jacobian.T @ affine_jacobian
+    fixed, varying = np.flatnonzero(affine), np.flatnonzero(~affine)
+
+    def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        residuals, jacobian_varying, _ = evaluate(q)
+        jacobian = np.empty((residuals.size, q.size))
+        jacobian[fixed], jacobian[varying] = affine_jacobian, jacobian_varying
+        return residuals, jacobian
+
+    def system(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # The Cholesky factor R of the Gram matrix [J r]^T [J r] is the QR factor of [J r]
+        # (`compressed`), from the constant J_a^T J_a and one product with the other rows.
+        residuals, jacobian_varying, _ = evaluate(q)
+        rows = np.column_stack([jacobian_varying, residuals[varying]])
+        gram = rows.T @ rows
+        cross = affine_jacobian.T @ residuals[fixed]
+        gram[:-1, :-1] += affine_gram
+        gram[:-1, -1] += cross
+        gram[-1, :-1] += cross
+        gram[-1, -1] += residuals[fixed] @ residuals[fixed]
+        try:
+            factor = np.linalg.cholesky(gram).T
+        except np.linalg.LinAlgError:  # [J r] numerically rank-deficient: the QR copes
+            return compressed(*residuals_and_jacobian(q))
+        return factor[:, -1], factor[:, :-1]
+
+    return PlanProblem(predict=predict, start=start, basis=basis, seed=seed,
+                       bound=settings.accel_limit, residuals_and_jacobian=residuals_and_jacobian,
+                       system=system)
 
 
 def plan_swing_up(
@@ -384,12 +450,19 @@ def plan_swing_up(
     `rows` is the training database a nonparametric model answers its queries from;
     `last_accel` the hand motion of the last trial, for the step trust region.
     """
-    problem = plan_problem(model, target, demo, start, settings, rows, last_accel)
-    knots, cost, iterations = optimise_knots(problem.residuals_and_jacobian, problem.seed,
-                                             settings.accel_limit, settings.max_iterations)
-    # The knots are bounded, the cubic spline between them can overshoot: never plan beyond it.
-    accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)
-    states = rollout(problem.predict, problem.start, accel).states
+    # One BLAS thread: the planner's factorisations and products are of small or tall, thin
+    # matrices, which threads do not speed up, and with 2 threads per process on 2 busy cores
+    # (a sweep's 2 workers) each took 20-100 times longer (measured: an SVD of 1804 x 51, 5 ms
+    # single-threaded, 0.48 s with 2; a whole 300-frame plan on a loaded machine, 87 ms
+    # against 280-310 ms with the set-up's fit of the seed and spline outside the limit).
+    with _blas_threads().limit(limits=1, user_api="blas"):
+        problem = plan_problem(model, target, demo, start, settings, rows, last_accel)
+        knots, cost, iterations = optimise_knots(problem.system, problem.seed,
+                                                 settings.accel_limit, settings.max_iterations)
+        # The knots are bounded, the cubic spline between them can overshoot: never plan
+        # beyond it.
+        accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)
+        states = rollout(problem.predict, problem.start, accel).states
     return Plan(
         kind="planned", accel=accel, states=states, target=target, knots=knots, cost=cost,
         iterations=iterations,

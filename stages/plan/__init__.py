@@ -364,8 +364,8 @@ def plan_problem(
     transition state, then the effort), the workspace term, the data-support term and the
     step term. Those of the hand's tracking, the effort and the step are affine in the knots
     (the hand moves with the planned acceleration whatever the model says): their Jacobian
-    is constant and factorised once; each evaluation computes and factorises only the rest
-    (the pendulum's, the workspace and data-support terms).
+    is constant, and so is its part of the Gram matrix `system` is factorised from; each
+    evaluation computes only the rest (the pendulum's, the workspace and data-support terms).
     """
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
@@ -416,12 +416,14 @@ def plan_problem(
     fixed, varying = np.flatnonzero(affine), np.flatnonzero(~affine)
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All residuals at q and their whole Jacobian."""
         residuals, jacobian_varying, _ = evaluate(q)
         jacobian = np.empty((residuals.size, q.size))
         jacobian[fixed], jacobian[varying] = affine_jacobian, jacobian_varying
         return residuals, jacobian
 
     def system(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The least squares at q compressed to K + 1 rows, for the solver."""
         # The Cholesky factor R of the Gram matrix [J r]^T [J r] is the QR factor of [J r]
         # (`compressed`), from the constant J_a^T J_a and one product with the other rows.
         residuals, jacobian_varying, _ = evaluate(q)
@@ -456,8 +458,8 @@ def plan_swing_up(
     # One BLAS thread: the planner's factorisations and products are of small or tall, thin
     # matrices, which threads do not speed up, and with 2 threads per process on 2 busy cores
     # (a sweep's 2 workers) each took 20-100 times longer (measured: an SVD of 1804 x 51, 5 ms
-    # single-threaded, 0.48 s with 2; a whole 300-frame plan on a loaded machine, 87 ms
-    # against 280-310 ms with the set-up's fit of the seed and spline outside the limit).
+    # single-threaded, 0.48 s with 2; a whole 300-frame plan on a loaded machine took
+    # 280-310 ms with only the solver limited, 87 ms with all of it).
     with _blas_threads().limit(limits=1, user_api="blas"):
         problem = plan_problem(model, target, demo, start, settings, rows, last_accel)
         knots, cost, iterations = optimise_knots(problem.system, problem.seed,

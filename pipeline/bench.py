@@ -115,14 +115,13 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
     )
 
 
-def our_plan(case: PlanningCase, target: Target | None = None,
-             demo: Demonstration | None = None) -> Plan:
-    """The pipeline's planner on the case (optionally another target and demonstration)."""
+def our_plan(case: PlanningCase) -> Plan:
+    """The pipeline's planner on the case."""
     from pipeline.steps import planner_settings
     from stages.plan import plan_swing_up
 
-    return plan_swing_up(case.model, target or case.target, demo or case.demo, START,
-                         planner_settings(case.config), case.rows, case.last_accel)
+    return plan_swing_up(case.model, case.target, START, planner_settings(case.config),
+                         case.rows, case.last_accel)
 
 
 def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int, str]],
@@ -141,8 +140,7 @@ def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int
     from stages.plan import plan_problem, rollout
 
     settings = planner_settings(case.config)
-    problem = plan_problem(case.model, case.target, case.demo, START, settings, case.rows,
-                           case.last_accel)
+    problem = plan_problem(case.model, case.target, START, settings, case.rows, case.last_accel)
     n, p = problem.basis.shape
     a1, a2 = case.model.alpha1, case.model.alpha2
     lead = 0.5 * FRAME_DT if case.model.angle_at == "mid_frame" else 0.0

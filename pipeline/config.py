@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pipeline.vocabulary import LWR_INPUTS, InputError
+from pipeline.vocabulary import LWR_INPUTS, SLOWEST_C, InputError
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
@@ -322,7 +322,12 @@ class AdjustConfig:
 
     def __post_init__(self) -> None:
         _one_of("adjust.strategy", self.strategy, ("none", "delta_theta", "c"))
+        _non_negative("adjust.initial", self.initial)
         _non_negative("adjust.step", self.step)
+        if self.strategy == "c" and not self.initial < -SLOWEST_C:
+            # The search starts at -initial after an overshoot; the pace 1 + c t / T needs c > -1/2.
+            raise InputError(f"config adjust.initial = {self.initial!r}: expected a value below "
+                             f"{-SLOWEST_C:g} for c")
         _non_negative("adjust.stall.min_height_gain", self.stall.min_height_gain)
         _non_negative("adjust.stall.min_parameter_change", self.stall.min_parameter_change)
         _non_negative("adjust.stall.min_plan_change", self.stall.min_plan_change)

@@ -218,12 +218,12 @@ def plan(config: Config, job: Path, k: int) -> None:
     target = adjusted_target(demo, learner.delta_theta, learner.c)
     model = io.load_model(trial_dir(job, k) / "model.json")
     if model.n_frames == 0:
-        result = imitation_plan(demo, target)
+        result = imitation_plan(target)
     else:
         start = np.array([-np.pi, 0.0, 0.0, 0.0])
         rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
         last = demo.swing_accel if learner.last_plan is None else np.array(learner.last_plan)
-        result = plan_swing_up(model, target, demo, start, planner_settings(config), rows, last)
+        result = plan_swing_up(model, target, start, planner_settings(config), rows, last)
     io.save_plan(out, result)
 
 

@@ -17,6 +17,9 @@ STATE_NAMES = ("theta", "theta_dot", "x", "x_dot")
 LWR_INPUTS = (*STATE_NAMES, "u")
 GRAVITY = 9.81
 FRAME_DT = 1.0 / 60.0  # the vision and control rate of the paper (60 Hz)
+# §6.3's c paces the demonstration by 1 + c t / T; at c = -1/2 and below that pace reaches zero
+# before the end of the demonstrated swing-up, so c searches stay above it.
+SLOWEST_C = -0.5
 
 
 class InputError(ValueError):
@@ -97,9 +100,14 @@ class TaskModel:
 
 @dataclass(frozen=True)
 class Target:
-    """The desired swing-up trajectory of the reward (Eq. 6) after task-level adjustments."""
+    """The desired swing-up trajectory of the reward (Eq. 6) after task-level adjustments.
+
+    `states` (N+1, 4) is what the plan tracks; `accel` (N,) the demonstrated hand accelerations
+    on the target's clock, the planner's starting point (`c` changes the horizon N).
+    """
 
     states: np.ndarray
+    accel: np.ndarray
     delta_theta: float
     c: float
 

@@ -54,6 +54,8 @@ def _message(overrides: list[str]) -> str:
     ("planner.support.min_relative=0", "planner.support.min_relative"),
     ("planner.braking_fraction=0", "planner.braking_fraction"),
     ("adjust.strategy=sideways", "adjust.strategy"),
+    ("adjust.initial=-0.1", "adjust.initial"),
+    ("adjust=c adjust.initial=0.5", "adjust.initial"),
     ("model.lwr.inputs=[theta,speed]", "model.lwr.inputs"),
     ("model.lwr.search.split=sideways", "model.lwr.search.split"),
     ("model.lwr.search.rule=worst", "model.lwr.search.rule"),
@@ -70,7 +72,7 @@ def _message(overrides: list[str]) -> str:
     ("+foo=1", "foo"),
 ])
 def test_impossible_value_names_the_field(override, field):
-    assert field in _message([override])
+    assert field in _message(override.split())
 
 
 def test_unknown_option_of_a_config_group_names_the_group():

@@ -41,7 +41,7 @@ def evaluation(outcome: str, max_height: float) -> Evaluation:
 def a_plan(kind: str = "planned", accel: np.ndarray | None = None) -> Plan:
     """A plan of the given kind (the search only looks at its kind and accelerations)."""
     accel = np.ones(40) if accel is None else accel
-    target = Target(states=np.zeros((41, 4)), delta_theta=0.0, c=0.0)
+    target = Target(states=np.zeros((41, 4)), accel=accel, delta_theta=0.0, c=0.0)
     return Plan(kind=kind, accel=accel, states=np.zeros((41, 4)), target=target,
                 knots=np.empty(0), cost=0.0, iterations=0, reaches_capture=True)
 
@@ -163,6 +163,16 @@ def test_c_binary_search_in_both_directions(first, sign):
     state = step(state, 5, other, heights[other], adjust=C_SCALING)
     assert state.c == pytest.approx(sign * 0.375)
     assert [h["c"] for h in state.history] == pytest.approx([0, 0, 0, sign * 0.3, sign * 0.45])
+
+
+def test_the_c_search_never_reaches_the_slowest_pace():
+    """c <= -1/2 has no pace 1 + c t / T: overshoots step toward it, halving, never onto it."""
+    state = step(after_imitation(), 2, "overshoot", 1.0, adjust=C_SCALING)
+    values = []
+    for trial in range(3, 8):
+        state = step(state, trial, "overshoot", 1.0, adjust=C_SCALING)
+        values.append(state.c)
+    assert values == pytest.approx([-0.3, -0.45, -0.475, -0.4875, -0.49375])
 
 
 def test_an_unchanged_plan_is_a_stall_for_a_model_without_parameters():

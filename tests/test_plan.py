@@ -24,8 +24,7 @@ MODEL = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57)
 
 @pytest.fixture(scope="module")
 def plan(config, demo):
-    return plan_swing_up(MODEL, adjusted_target(demo, 0.0, 0.0), demo, START,
-                         planner_settings(config))
+    return plan_swing_up(MODEL, adjusted_target(demo, 0.0, 0.0), START, planner_settings(config))
 
 
 def test_plan_ends_in_the_capture_region_on_its_model(config, demo, plan):
@@ -106,19 +105,42 @@ def test_zero_adjustment_is_the_demonstration(demo):
 
 
 @pytest.mark.parametrize("c", [0.3, -0.2])
-def test_c_scales_the_demonstrated_velocity_by_1_plus_c_t_over_t(demo, c):
+def test_c_paces_the_demonstration_by_1_plus_c_t_over_t(demo, c):
+    """§6.3: velocities scale by 1 + c t / T along the demonstrated path, to its transition."""
     base = demo.swing_states
     target = adjusted_target(demo, 0.0, c)
     assert target.c == c
-    k = np.arange(base.shape[0])
-    t = k * FRAME_DT
-    big_t = demo.transition * FRAME_DT
-    np.testing.assert_allclose(target.states[:, 1], base[:, 1] * (1.0 + c * t / big_t),
-                               rtol=1e-12, atol=1e-12)
-    assert target.states[-1, 1] == pytest.approx(base[-1, 1] * (1 + c), rel=1e-12)
-    # The angle is re-derived from the scaled velocity; the hand is left alone.
-    assert target.states[0, 0] == base[0, 0]
-    np.testing.assert_allclose(np.diff(target.states[:, 0]),
-                               0.5 * FRAME_DT * (target.states[1:, 1] + target.states[:-1, 1]),
-                               atol=1e-12)
-    np.testing.assert_array_equal(target.states[:, 2:], base[:, 2:])
+    n = demo.transition
+    # tau(t) = t + c t^2 / (2T) reaches T after T (sqrt(1 + 2c) - 1) / c, on a whole frame.
+    frames = round(n * (np.sqrt(1 + 2 * c) - 1) / c)
+    assert target.states.shape == (frames + 1, 4) and target.accel.shape == (frames,)
+    np.testing.assert_allclose(target.states[0], base[0], atol=1e-12)
+    np.testing.assert_allclose(target.states[-1, [0, 2]], base[-1, [0, 2]], atol=1e-12)
+    # Everywhere the pendulum is where the demonstration was at tau(t) and moves tau'(t) times
+    # as fast: tau(t) = t + b t^2 with b = c / (2T), rounded so that tau(t_end) = T.
+    big_t, t_end = n * FRAME_DT, frames * FRAME_DT
+    b = (big_t - t_end) / t_end**2
+    assert 2 * b * big_t == pytest.approx(c, rel=0.15)
+    t = np.arange(frames + 1) * FRAME_DT
+    tau_frames, pace = (t + b * t * t) / FRAME_DT, 1 + 2 * b * t
+    demo_frames = np.arange(n + 1)
+    np.testing.assert_allclose(target.states[:, 0], np.interp(tau_frames, demo_frames, base[:, 0]),
+                               atol=0.02)
+    np.testing.assert_allclose(target.states[:, 1],
+                               np.interp(tau_frames, demo_frames, base[:, 1]) * pace, atol=0.1)
+    np.testing.assert_allclose(target.states[-1, [1, 3]], base[-1, [1, 3]] * pace[-1],
+                               rtol=1e-9)
+    # The hand's accelerations (the planner's seed) move the hand along the paced positions as
+    # closely as the demonstrated accelerations move it along the demonstrated ones.
+    def end_of_hand(states, accel):
+        x, x_dot = states[0, 2], states[0, 3]
+        for u in accel:
+            x, x_dot = x + FRAME_DT * x_dot + 0.5 * FRAME_DT**2 * u, x_dot + FRAME_DT * u
+        return abs(x - states[-1, 2])
+
+    assert end_of_hand(target.states, target.accel) < 2 * end_of_hand(base, demo.swing_accel)
+
+
+def test_c_at_or_below_the_slowest_pace_is_refused(demo):
+    with pytest.raises(ValueError, match="expected more than -0.5"):
+        adjusted_target(demo, 0.0, -0.5)

@@ -99,7 +99,7 @@ def test_the_support_term_keeps_the_plan_where_the_model_has_data(config, demo, 
     plans = {}
     for weight in (0.0, 1e4):
         tuned = replace(settings, support=DataSupport(weight=weight, min_relative=1.2))
-        plans[weight] = plan_swing_up(lwr_model, target, demo, START, tuned, database)
+        plans[weight] = plan_swing_up(lwr_model, target, START, tuned, database)
     lowest = {}
     for weight, plan in plans.items():
         assert plan.kind == "planned" and np.all(np.isfinite(plan.accel))

@@ -41,8 +41,7 @@ def balance(config, demo_files) -> BalancePolicy:
 
 def _trial(config, demo, model: TaskModel, balance: BalancePolicy):
     """Plan on `model` and execute the plan on the robot: (plan, record)."""
-    plan = plan_swing_up(model, adjusted_target(demo, 0.0, 0.0), demo, START,
-                         planner_settings(config))
+    plan = plan_swing_up(model, adjusted_target(demo, 0.0, 0.0), START, planner_settings(config))
     record = execute(config.robot, plan.accel, balance, settings_for(config),
                      rng_for(config, TRIAL_SEED, 2))
     return plan, record

@@ -16,7 +16,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pipeline.task import Eq6Weights, height_fraction, wrap_angle
-from pipeline.vocabulary import FRAME_DT, Evaluation, LearnerState, Plan, TaskModel, TrialRecord
+from pipeline.vocabulary import (
+    FRAME_DT,
+    SLOWEST_C,
+    Evaluation,
+    LearnerState,
+    Plan,
+    TaskModel,
+    TrialRecord,
+)
 
 
 @dataclass(frozen=True)
@@ -39,6 +47,10 @@ class AdjustSettings:
     min_height_gain: float
     min_parameter_change: float
     min_plan_change: float = 0.0
+
+
+# The values a searched task parameter cannot reach: c at or below SLOWEST_C has no pace.
+SEARCH_FLOOR = {"c": SLOWEST_C}
 
 
 def balanced_seconds(record: TrialRecord, success_angle: float) -> float:
@@ -185,5 +197,8 @@ def next_learner_state(
         value, step = 0.5 * (low + high), 0.5 * (high - low)
     else:
         value, step = value + direction * state.step, state.step
+        floor = SEARCH_FLOOR.get(name)
+        if floor is not None and value <= floor:
+            value = 0.5 * (getattr(state, name) + floor)  # halfway to the floor, never past it
     return replace(state, step=float(step), low=low, high=high, history=history,
                    **{name: float(value)})

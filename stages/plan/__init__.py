@@ -15,13 +15,21 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import CubicHermiteSpline, make_interp_spline
 from scipy.linalg import solve_banded
 from scipy.optimize import least_squares
 from threadpoolctl import ThreadpoolController
 
 from pipeline.task import Eq6Weights, in_capture_region
-from pipeline.vocabulary import FRAME_DT, GRAVITY, Demonstration, Plan, Target, TaskModel
+from pipeline.vocabulary import (
+    FRAME_DT,
+    GRAVITY,
+    SLOWEST_C,
+    Demonstration,
+    Plan,
+    Target,
+    TaskModel,
+)
 
 # One step of a learned model at (state (4,), u): theta_dot[k+1] and its gradient with respect
 # to (theta, theta_dot, x, x_dot, u), then the data support there and its gradient (None for a
@@ -223,27 +231,62 @@ def final_swing_start(theta: np.ndarray) -> int:
     return int(turns[-1] + 1) if turns.size else 0
 
 
+def paced_swing(demo: Demonstration, c: float) -> tuple[np.ndarray, np.ndarray]:
+    """The demonstrated swing-up traversed at the pace 1 + c t / T (§6.3): states and accelerations.
+
+    The paper multiplies the demonstrated pendulum velocity at time t by 1 + c t / T (T the
+    swing-up's length). Scaling the velocities alone, or integrating the scaled velocities into
+    new angles, asks for states no swing can have: the angle runs past upright while the
+    velocity there grows by 1 + c (measured on the two-pump demonstration at c = 0.1: the plan's
+    best compromise ended with half the demonstrated velocity, lower than at c = 0). Here the
+    demonstrated path is kept and the clock along it changes: the target at time t is the
+    demonstration at tau(t) = t + c t^2 / (2 T), so every velocity, the pendulum's and the hand's,
+    is the demonstrated one times tau'(t) = 1 + c t / T, and the swing-up ends in the
+    demonstrated transition state, earlier (c > 0, with more energy) or later (c < 0, less). It
+    ends on a whole frame, which rounds c to the nearest pace that does. Angles and positions
+    between the samples follow cubic Hermite splines through the demonstrated velocities; the
+    hand's acceleration is the demonstrated one times tau'^2 plus its velocity times tau''.
+    """
+    if not c:
+        return demo.swing_states.copy(), demo.swing_accel.copy()
+    if c <= SLOWEST_C:
+        raise ValueError(f"c = {c:g}: expected more than {SLOWEST_C:g} (at that pace the "
+                         "pendulum stops before the end of the demonstrated swing-up)")
+    n, h = demo.transition, FRAME_DT
+    # The pace reaches the end of the demonstration, tau = T, after T (sqrt(1 + 2c) - 1) / c.
+    frames = min(max(round(n * (math.sqrt(1.0 + 2.0 * c) - 1.0) / c), 1), 2 * n - 1)
+    big_t, t_end = n * h, frames * h
+    curvature = (big_t - t_end) / t_end**2  # tau(t) = t + curvature t^2, tau(t_end) = T
+    t = np.arange(frames + 1) * h
+    tau = np.minimum(t + curvature * t * t, big_t)
+    pace = 1.0 + 2.0 * curvature * t
+    demo_t = np.arange(n + 1) * h
+    swing = demo.swing_states
+    theta = CubicHermiteSpline(demo_t, swing[:, 0], swing[:, 1])
+    x = CubicHermiteSpline(demo_t, swing[:, 2], swing[:, 3])
+    states = np.column_stack([theta(tau), theta(tau, 1) * pace, x(tau), x(tau, 1) * pace])
+    mid = t[:-1] + 0.5 * h
+    tau_mid, pace_mid = mid + curvature * mid * mid, 1.0 + 2.0 * curvature * mid
+    demo_accel = np.interp(tau_mid, demo_t[:-1] + 0.5 * h, demo.swing_accel)
+    accel = demo_accel * pace_mid**2 + x(tau_mid, 1) * 2.0 * curvature
+    return states, accel
+
+
 def adjusted_target(demo: Demonstration, delta_theta: float, c: float) -> Target:
     """The desired swing-up after direct task-level adjustments (§6.3).
 
     `delta_theta` shifts the desired pendulum angle at the planned transition, ramped in over the
     whole final swing (not the last few frames, where the tracking cost would swamp it), in the
-    direction of the final swing: positive asks for more energy. `c` scales the demonstrated
-    pendulum velocity at time t by 1 + c t / T (T the swing-up's length) and re-derives the
-    angle from it.
+    direction of the final swing: positive asks for more energy. `c` changes the pace along the
+    demonstration so that its velocities scale by 1 + c t / T (see `paced_swing`).
     """
-    states = demo.swing_states.copy()
-    n = states.shape[0] - 1
-    t = np.arange(n + 1) * FRAME_DT
-    if c:
-        states[:, 1] *= 1.0 + c * t / t[-1]
-        increments = 0.5 * FRAME_DT * (states[1:, 1] + states[:-1, 1])
-        states[1:, 0] = states[0, 0] + np.cumsum(increments)
+    states, accel = paced_swing(demo, c)
     if delta_theta:
+        n = states.shape[0] - 1
         start = final_swing_start(states[:, 0])
         ramp = np.clip((np.arange(n + 1) - start) / max(n - start, 1), 0.0, 1.0)
         states[:, 0] += delta_theta * np.sign(states[-1, 1] or 1.0) * ramp
-    return Target(states=states, delta_theta=float(delta_theta), c=float(c))
+    return Target(states=states, accel=accel, delta_theta=float(delta_theta), c=float(c))
 
 
 def knot_basis(n_frames: int, spacing: int) -> tuple[np.ndarray, np.ndarray]:
@@ -327,22 +370,24 @@ class PlanProblem:
 
 
 def plan_problem(
-    model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
-    settings: PlannerSettings, rows: np.ndarray | None = None,
-    last_accel: np.ndarray | None = None,
+    model: TaskModel, target: Target, start: np.ndarray, settings: PlannerSettings,
+    rows: np.ndarray | None = None, last_accel: np.ndarray | None = None,
 ) -> PlanProblem:
-    """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots."""
+    """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots.
+
+    The step trust region applies when `last_accel` covers the same horizon (a change of c
+    changes it: then there is no last motion on this clock to stay near).
+    """
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
     _, basis = knot_basis(n, settings.knot_spacing_frames)
-    seed = np.linalg.lstsq(basis, demo.swing_accel, rcond=None)[0]
+    seed = np.linalg.lstsq(basis, target.accel, rcond=None)[0]
     limit = settings.workspace_m - settings.workspace_margin_m
     ws = np.sqrt(settings.workspace_weight)
-    stepping = settings.step_weight > 0 and last_accel is not None
+    stepping = (settings.step_weight > 0 and last_accel is not None
+                and np.shape(last_accel) == (n,))
     if stepping:
         last = np.asarray(last_accel, dtype=float)
-        if last.shape != (n,):
-            raise ValueError(f"last_accel has shape {last.shape}: expected ({n},)")
         step_scale = np.sqrt(settings.step_weight)
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -375,16 +420,17 @@ def plan_problem(
 
 
 def plan_swing_up(
-    model: TaskModel, target: Target, demo: Demonstration, start: np.ndarray,
-    settings: PlannerSettings, rows: np.ndarray | None = None,
-    last_accel: np.ndarray | None = None,
+    model: TaskModel, target: Target, start: np.ndarray, settings: PlannerSettings,
+    rows: np.ndarray | None = None, last_accel: np.ndarray | None = None,
 ) -> Plan:
     """Stage `plan`: the locally optimal hand trajectory on `model`, seeded with the demo.
+
+    The seed is the target's demonstrated hand motion (`Target.accel`).
 
     `rows` is the training database a nonparametric model answers its queries from;
     `last_accel` the hand motion of the last trial, for the step trust region.
     """
-    problem = plan_problem(model, target, demo, start, settings, rows, last_accel)
+    problem = plan_problem(model, target, start, settings, rows, last_accel)
     knots, cost, iterations = optimise_knots(problem.residuals_and_jacobian, problem.seed,
                                              settings.accel_limit, settings.max_iterations)
     # The knots are bounded, the cubic spline between them can overshoot: never plan beyond it.
@@ -398,10 +444,10 @@ def plan_swing_up(
     )
 
 
-def imitation_plan(demo: Demonstration, target: Target) -> Plan:
+def imitation_plan(target: Target) -> Plan:
     """Trial 1 (§3): follow the demonstrated hand motion; the 'plan' is the demonstration."""
     return Plan(
-        kind="imitation", accel=demo.swing_accel.copy(), states=target.states.copy(),
+        kind="imitation", accel=target.accel.copy(), states=target.states.copy(),
         target=target, knots=np.empty(0), cost=float("nan"), iterations=0,
         reaches_capture=True,
     )

@@ -7,6 +7,7 @@ an impossible value fails with one line naming the field.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -29,6 +30,21 @@ def project_commit() -> str | None:
     except (OSError, subprocess.SubprocessError):
         return None
     return done.stdout.strip() or None
+
+
+@functools.cache
+def code_digest() -> str:
+    """A short hash of the project's code (the .py files of pipeline/ and stages/).
+
+    A finished run is reused only for the same config *and* this digest: after a change to the
+    code, the same config is a different experiment.
+    """
+    digest = hashlib.sha256()
+    for path in sorted(p for folder in ("pipeline", "stages")
+                       for p in (PROJECT_ROOT / folder).rglob("*.py")):
+        digest.update(path.relative_to(PROJECT_ROOT).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def _positive(name: str, value: float) -> None:

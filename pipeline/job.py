@@ -4,7 +4,8 @@ Kept apart from the thin `@hydra.main` entry point (`pipeline.run`) so tests and
 directly. Outputs are built in a staging folder and moved into place only when complete, so a
 failed or interrupted job (SIGINT, SIGTERM) leaves nothing half-written. The tracking store is
 checked before any trial runs (an unreachable server stops the job in seconds), and a job whose
-config already has a FINISHED MLflow parent run is skipped (`tracking.skip_finished`). MLflow
+config already has a FINISHED MLflow parent run from the same code is skipped
+(`tracking.skip_finished`; `pipeline.config.code_digest`). MLflow
 runs are written only after the trials, so a job interrupted mid-trial leaves no run at all; one
 interrupted while logging leaves its runs KILLED.
 """
@@ -15,7 +16,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from pipeline.config import PROJECT_ROOT, Config
+from pipeline.config import PROJECT_ROOT, Config, code_digest
 from pipeline.errors import interruptible, signals_deferred
 from pipeline.steps import run_trials
 
@@ -39,10 +40,11 @@ def open_store(config: Config) -> str | None:
     tracking.ensure_store(uri, config.tracking.experiment, artifacts)
     if not config.tracking.skip_finished:
         return None
-    run = tracking.finished_run(uri, config.tracking.experiment, config.digest())
+    run = tracking.finished_run(uri, config.tracking.experiment, config.digest(), code_digest())
     if run is None:
         return None
-    return (f"skip {config.job_name()}: config {config.digest()} already FINISHED in experiment "
+    return (f"skip {config.job_name()}: config {config.digest()} already FINISHED with this code "
+            f"in experiment "
             f"{config.tracking.experiment!r} ({tracking.run_location(run, uri)})")
 
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline.config import PROJECT_ROOT, Config
+from pipeline.config import PROJECT_ROOT, Config, code_digest
 from pipeline.vocabulary import BalanceData, Demonstration, LearnerState
 
 DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
@@ -325,6 +325,7 @@ def summarize(config: Config, job: Path, n_trials: int) -> dict:
     success = next((t["trial"] for t in trials if t["success"]), None)
     summary = {
         "config": config.as_dict(), "config_digest": config.digest(),
+        "code_digest": code_digest(),
         "success": success is not None, "trials_to_success": success, "trials": trials,
     }
     job = Path(job)

@@ -47,6 +47,7 @@ METRICS_PER_BATCH = 1000
 TIMELINE = "sim_time"
 HEALTH_TIMEOUT_S = 5.0  # a live server answers /health in milliseconds
 DIGEST_TAG = "config_digest"
+CODE_TAG = "code_digest"
 
 
 # ---------------------------------------------------------------------------------------------
@@ -128,8 +129,8 @@ def ensure_store(uri: str, experiment: str, artifact_root: str | None) -> str:
         return found.experiment_id
 
 
-def finished_run(uri: str, experiment: str, digest: str) -> Run | None:
-    """The newest FINISHED parent run of `experiment` tagged with `digest`, or None."""
+def finished_run(uri: str, experiment: str, digest: str, code: str) -> Run | None:
+    """The newest FINISHED parent run of `experiment` with config `digest` and `code`, or None."""
     from mlflow import MlflowClient
 
     client = MlflowClient(tracking_uri=uri)
@@ -138,7 +139,8 @@ def finished_run(uri: str, experiment: str, digest: str) -> Run | None:
         return None
     runs = client.search_runs(
         [found.experiment_id],
-        f"tags.{DIGEST_TAG} = '{digest}' and attributes.status = 'FINISHED'",
+        f"tags.{DIGEST_TAG} = '{digest}' and tags.{CODE_TAG} = '{code}' "
+        "and attributes.status = 'FINISHED'",
         order_by=["attributes.start_time DESC"], max_results=10)
     return next((r for r in runs if "mlflow.parentRunId" not in r.data.tags), None)
 
@@ -267,6 +269,7 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         "model": config["model"]["kind"], "demo": config["demo"]["name"],
         "adjust": config["adjust"]["strategy"], "robot": config["robot"]["name"],
         "seed": str(config["seed"]), DIGEST_TAG: summary["config_digest"],
+        CODE_TAG: summary.get("code_digest", ""),
         "success": str(bool(summary["success"])).lower(),
         "job_dir": str(Path(job_dir or job).resolve()),
     }

@@ -405,6 +405,21 @@ def test_rerun_of_a_sweep_runs_only_the_missing_jobs(tmp_path):
     assert [p.name[:2] for p in (tmp_path / "second").glob("*_*")] == ["1_"]
 
 
+def test_a_run_of_other_code_is_not_reused(tmp_path):
+    """The same config finished with other code (code_digest tag) runs again: no skip line."""
+    uri = _sqlite(tmp_path)
+    args = [f"tracking.uri={uri}", "tracking.experiment=code", "tracking.rerun=false",
+            "trials.max=1"]
+    status, _, err = _app([f"hydra.run.dir={tmp_path}/first", *args])
+    assert status == 0, err
+    [first] = _parents(uri, "code")
+    _client(uri).set_tag(first.info.run_id, "code_digest", "0123456789abcdef")
+    status, out, err = _app([f"hydra.run.dir={tmp_path}/second", *args])
+    assert status == 0, err
+    assert not [line for line in _lines(out) if line.startswith("skip ")], out
+    assert len(_parents(uri, "code")) == 2
+
+
 @pytest.mark.slow
 def test_dvc_report_stage_logs_a_config_once(tmp_path):
     """`python -m pipeline.dvc_stages report` twice on the same outputs: one parent run."""

@@ -5,4 +5,4 @@ enabled: true
 uri: http://127.0.0.1:5000  # `mlflow server --host 127.0.0.1` listens here by default
 experiment: swingup
 rerun: true
-skip_finished: true  # skip a job whose config (digest tag) already FINISHED in the experiment
+skip_finished: true  # skip a job whose config and code (digest tags) already FINISHED in the experiment

@@ -4,4 +4,4 @@ enabled: true
 uri: null
 experiment: swingup
 rerun: true
-skip_finished: true  # skip a job whose config (digest tag) already FINISHED in the experiment
+skip_finished: true  # skip a job whose config and code (digest tags) already FINISHED in the experiment

@@ -7,6 +7,7 @@ an impossible value fails with one line naming the field.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -14,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pipeline.vocabulary import LWR_INPUTS, InputError
+from pipeline.vocabulary import LWR_INPUTS, SLOWEST_C, InputError
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
@@ -29,6 +30,21 @@ def project_commit() -> str | None:
     except (OSError, subprocess.SubprocessError):
         return None
     return done.stdout.strip() or None
+
+
+@functools.cache
+def code_digest() -> str:
+    """A short hash of the project's code (the .py files of pipeline/ and stages/).
+
+    A finished run is reused only for the same config *and* this digest: after a change to the
+    code, the same config is a different experiment.
+    """
+    digest = hashlib.sha256()
+    for path in sorted(p for folder in ("pipeline", "stages")
+                       for p in (PROJECT_ROOT / folder).rglob("*.py")):
+        digest.update(path.relative_to(PROJECT_ROOT).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def _positive(name: str, value: float) -> None:
@@ -322,7 +338,12 @@ class AdjustConfig:
 
     def __post_init__(self) -> None:
         _one_of("adjust.strategy", self.strategy, ("none", "delta_theta", "c"))
+        _non_negative("adjust.initial", self.initial)
         _non_negative("adjust.step", self.step)
+        if self.strategy == "c" and not self.initial < -SLOWEST_C:
+            # The search starts at -initial after an overshoot; the pace 1 + c t / T needs c > -1/2.
+            raise InputError(f"config adjust.initial = {self.initial!r}: expected a value below "
+                             f"{-SLOWEST_C:g} for c")
         _non_negative("adjust.stall.min_height_gain", self.stall.min_height_gain)
         _non_negative("adjust.stall.min_parameter_change", self.stall.min_parameter_change)
         _non_negative("adjust.stall.min_plan_change", self.stall.min_plan_change)

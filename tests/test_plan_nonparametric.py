@@ -102,7 +102,7 @@ def test_the_support_term_keeps_the_plan_where_the_model_has_data(config, demo, 
     plans = {}
     for weight in (0.0, 1e4):
         tuned = replace(settings, support=DataSupport(weight=weight, min_relative=1.2))
-        plans[weight] = plan_swing_up(lwr_model, target, demo, START, tuned, database)
+        plans[weight] = plan_swing_up(lwr_model, target, START, tuned, database)
     lowest = {}
     for weight, plan in plans.items():
         assert plan.kind == "planned" and np.all(np.isfinite(plan.accel))
@@ -119,8 +119,8 @@ def test_the_solvers_compressed_system_is_the_plans_least_squares(config, demo, 
     settings = replace(planner_settings(config), step_weight=0.5,
                        support=DataSupport(weight=100.0, min_relative=2.0))
     model = lwr_model if kind == "nonparametric" else EQ1
-    problem = plan_problem(model, adjusted_target(demo, 0.0, 0.0), demo, START, settings,
-                           database, 0.8 * demo.swing_accel)
+    problem = plan_problem(model, adjusted_target(demo, 0.0, 0.0), START, settings, database,
+                           0.8 * demo.swing_accel)
     knots = 1.6 * problem.seed
     residuals, jacobian = problem.residuals_and_jacobian(knots)
     # The local models' kernel is cut off at 4 bandwidths: central differences see its steps.

@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from pipeline.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
-from stages.evaluate import AdjustSettings, balanced_seconds, next_learner_state
+from stages.evaluate import (
+    AdjustSettings,
+    balanced_seconds,
+    energy_direction,
+    next_learner_state,
+)
 
 CAPTURE_ANGLE = 0.5
 DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
@@ -136,6 +141,19 @@ def test_success_is_remembered_and_stops_adjusting():
     assert state.succeeded
     assert state.delta_theta == pytest.approx(0.5)  # the value that worked is kept
     assert state.history[-1]["success"] is True
+
+
+@pytest.mark.parametrize("hit_frame, direction", [(10, 1.0), (30, -1.0)])
+def test_only_the_motion_before_a_workspace_hit_says_which_way_energy_was_off(hit_frame,
+                                                                            direction):
+    """The pendulum passes upright by the capture angle from frame 14: before a hit at 30 that
+    is an overshoot; after a hit at 10 it is the uncontrolled fall, and the trial counts as
+    short of energy."""
+    trace = record(1.0)
+    assert np.flatnonzero(trace.true_states[:, 0] > CAPTURE_ANGLE)[0] < 30
+    trace.at_limit[hit_frame:] = True
+    assert not np.any(trace.true_states[:10, 0] > CAPTURE_ANGLE)
+    assert energy_direction(trace, evaluation("workspace_hit", 1.0), CAPTURE_ANGLE) == direction
 
 
 def test_balanced_seconds_counts_the_hold_after_the_switch():

@@ -104,10 +104,18 @@ def evaluate_trial(record: TrialRecord, plan: Plan, settings: EvaluationSettings
 
 
 def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle: float) -> float:
-    """+1 if the trial had too little energy (undershoot), -1 if too much (overshoot)."""
-    if evaluation.outcome == "overshoot" or went_over_the_top(record, capture_angle):
+    """+1 if the trial had too little energy (undershoot), -1 if too much (overshoot).
+
+    Only the motion before the hand first touched its workspace limit counts: after that the
+    pendulum falls uncontrolled, and whether the fall goes over the top depends on differences
+    far below anything the learner sets (measured: two plans 1e-11 apart, the same until 0.06 s
+    after the hit, 1 rad apart 2 s later, one of them over the top).
+    """
+    if evaluation.outcome == "overshoot":
         return -1.0
-    return 1.0
+    hits = np.flatnonzero(record.at_limit)
+    controlled = replace(record, true_states=record.true_states[: hits[0] if hits.size else None])
+    return -1.0 if went_over_the_top(controlled, capture_angle) else 1.0
 
 
 def plan_change(plan: Plan, previous_accel: list[float] | None) -> float | None:

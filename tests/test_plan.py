@@ -12,6 +12,7 @@ from stages.plan import (
     adjusted_target,
     final_swing_start,
     knot_basis,
+    optimise_knots,
     plan_swing_up,
     rollout,
     theta_dot_model,
@@ -144,3 +145,23 @@ def test_c_paces_the_demonstration_by_1_plus_c_t_over_t(demo, c):
 def test_c_at_or_below_the_slowest_pace_is_refused(demo):
     with pytest.raises(ValueError, match="expected more than -0.5"):
         adjusted_target(demo, 0.0, -0.5)
+
+
+@pytest.mark.parametrize("unbounded_first", [False, True])
+@pytest.mark.parametrize("wanted, expected", [
+    ([5.0, -12.0, 20.0], [5.0, -12.0, 20.0]),  # the minimum is inside the box
+    ([5.0, -45.0, 60.0], [5.0, -30.0, 30.0]),  # it is not: the box holds
+])
+def test_the_knot_solver_finds_the_boxed_minimum_either_way(unbounded_first, wanted, expected):
+    """A nonlinear least squares (r = sinh(q - wanted) / 10): the same answer with or without
+    the unbounded first pass, inside the box or on it."""
+    wanted = np.array(wanted)
+
+    def system(q):
+        return np.sinh((q - wanted) / 10.0), np.diag(np.cosh((q - wanted) / 10.0) / 10.0)
+
+    knots, cost, evaluations = optimise_knots(system, np.zeros(3), 30.0, 200, unbounded_first)
+    np.testing.assert_allclose(knots, expected, atol=1e-3)
+    assert np.all(np.abs(knots) <= 30.0) and evaluations > 0
+    residuals = system(knots)[0]
+    assert cost == pytest.approx(residuals @ residuals, rel=1e-9, abs=1e-12)

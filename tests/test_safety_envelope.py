@@ -77,10 +77,13 @@ def test_the_wrong_sign_model_really_asks_for_too_much(config, demo, balance):
 
 
 def test_a_destabilising_balance_controller_is_held_by_the_envelope(config, demo, balance):
-    """LQR with its gain reversed runs the hand away once it takes over: still inside."""
+    """LQR with its gain reversed runs the hand away once it takes over: still inside.
+
+    The swing-up is planned on the right model, so that the pendulum gets to the capture
+    region and the reversed controller takes over.
+    """
     reversed_gain = BalancePolicy(balance.coefficients, -balance.gain)
-    plan, record = _trial(config, demo, TaskModel("parametric", 0.006, 0.055, 57),
-                          reversed_gain)
+    plan, record = _trial(config, demo, TaskModel("parametric", 0.006, 0.55, 57), reversed_gain)
     assert record.switch_frame >= 0 and record.at_limit.sum() > 10
     _assert_within_envelope(config, plan, record)
 

@@ -339,12 +339,16 @@ def optimise_knots(
     knots0: np.ndarray,
     bound: float,
     max_iterations: int,
+    unbounded_first: bool = False,
 ) -> tuple[np.ndarray, float, int]:
     """Least squares on the knots with an exact Jacobian (§6.1): (knots, cost, iterations).
 
     scipy's trust-region reflective method, the knots in their box; `system(q)` gives
     residuals and Jacobian (any system with the cost's squared sum, gradient and Gauss-Newton
-    matrix, such as `PlanProblem.system`).
+    matrix, such as `PlanProblem.system`). With `unbounded_first`, MINPACK's
+    Levenberg-Marquardt (scipy's "lm") first solves without the box: a minimum inside the box
+    is one of the boxed problem too, and is returned; otherwise the boxed method goes on from
+    it, clipped. `iterations` counts the evaluations of both.
     """
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -355,6 +359,23 @@ def optimise_knots(
             cache[key] = system(q)
         return cache[key]
 
+    def residuals(q: np.ndarray) -> np.ndarray:
+        return evaluate(q)[0]
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        return evaluate(q)[1]
+
+    start, evaluations = np.clip(knots0, -bound, bound), 0
+    if unbounded_first:
+        # MINPACK iterates in compiled code: on the two-pump problem (0.2 ms per evaluation)
+        # trf's own Python, about 0.19 ms per iteration, was as much again (measured: 17.5 ms
+        # with trf alone, 10.0 ms with "lm", 42 evaluations against 44, the same optimum).
+        free = least_squares(residuals, start, jac=jacobian, method="lm", x_scale=1.0,
+                             ftol=1e-6, max_nfev=max_iterations)
+        evaluations = int(free.nfev)
+        if np.all(np.abs(free.x) <= bound):
+            return free.x, float(2 * free.cost), evaluations
+        start = np.clip(free.x, -bound, bound)
     # x_scale 1, a trust region of the same size for every knot: the knots are one quantity
     # (the hand's acceleration, one bound). Scaling by the Jacobian's columns (Moré's "jac")
     # shrinks the steps of the knots with large columns, on a long horizon the early ones,
@@ -363,12 +384,9 @@ def optimise_knots(
     # ftol 1e-6 (scipy: 1e-8): the last evaluations changed the cost by less than that
     # relative amount (measured: 2e-7 on the two-pump problem, 1e-8 on the others; the hand
     # acceleration by at most 0.011 m/s^2), and cost 5 of 49 on the two-pump problem.
-    result = least_squares(
-        lambda q: evaluate(q)[0], np.clip(knots0, -bound, bound),
-        jac=lambda q: evaluate(q)[1], bounds=(-bound, bound), method="trf", x_scale=1.0,
-        ftol=1e-6, max_nfev=max_iterations,
-    )
-    return result.x, float(2 * result.cost), int(result.nfev)
+    result = least_squares(residuals, start, jac=jacobian, bounds=(-bound, bound), method="trf",
+                           x_scale=1.0, ftol=1e-6, max_nfev=max_iterations)
+    return result.x, float(2 * result.cost), evaluations + int(result.nfev)
 
 
 @dataclass(frozen=True)
@@ -507,8 +525,12 @@ def plan_swing_up(
     # 280-310 ms with only the solver limited, 87 ms with all of it).
     with _blas_threads().limit(limits=1, user_api="blas"):
         problem = plan_problem(model, target, start, settings, rows, last_accel)
+        # Unbounded first only for Eq. 1, which holds everywhere: MINPACK's first trust region
+        # is 100 times the knots' size, and sent the nonparametric plan's queries far from the
+        # data (measured: 49 evaluations and 203 ms instead of 14 and 59 ms, the same optimum).
         knots, cost, iterations = optimise_knots(problem.system, problem.seed,
-                                                 settings.accel_limit, settings.max_iterations)
+                                                 settings.accel_limit, settings.max_iterations,
+                                                 unbounded_first=model.kind == "parametric")
         # The knots are bounded, the cubic spline between them can overshoot: never plan
         # beyond it.
         accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)

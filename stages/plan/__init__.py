@@ -176,6 +176,20 @@ def rollout(predict: ThetaDotModel, start: np.ndarray, accel: np.ndarray,
     return Rollout(np.array(states), sens, support, support_jac)
 
 
+def hand_sensitivities(accel_jacobian: np.ndarray) -> np.ndarray:
+    """d (x, x_dot)[0..N] / d parameters (N+1, 2, P): sums of the accelerations' Jacobian.
+
+    The hand moves with constant acceleration per frame whatever the pendulum does, so these
+    do not depend on the model or on where the rollout is.
+    """
+    n, p = accel_jacobian.shape
+    h = FRAME_DT
+    hand = np.zeros((n + 1, 2, p))
+    hand[1:, 1] = h * np.cumsum(accel_jacobian, axis=0)
+    hand[1:, 0] = np.cumsum(h * hand[:-1, 1] + 0.5 * h * h * accel_jacobian, axis=0)
+    return hand
+
+
 def sensitivities(grads: np.ndarray, accel_jacobian: np.ndarray) -> np.ndarray:
     """d states[0..N] / d parameters (N+1, 4, P) of a rollout, from the model's gradients.
 
@@ -189,8 +203,7 @@ def sensitivities(grads: np.ndarray, accel_jacobian: np.ndarray) -> np.ndarray:
     n, p = accel_jacobian.shape
     h = FRAME_DT
     sens = np.zeros((n + 1, 4, p))
-    sens[1:, 3] = h * np.cumsum(accel_jacobian, axis=0)
-    sens[1:, 2] = np.cumsum(h * sens[:-1, 3] + 0.5 * h * h * accel_jacobian, axis=0)
+    sens[:, 2:] = hand_sensitivities(accel_jacobian)
     rhs = np.zeros((2 * n, p))
     rhs[0::2] = (grads[:, 2:3] * sens[:-1, 2] + grads[:, 3:4] * sens[:-1, 3]
                  + grads[:, 4:5] * accel_jacobian)
@@ -261,16 +274,21 @@ def paced_swing(demo: Demonstration, c: float) -> tuple[np.ndarray, np.ndarray]:
     frames = min(max(round(n * (math.sqrt(1.0 + 2.0 * c) - 1.0) / c), 1), 2 * n - 1)
     big_t, t_end = n * h, frames * h
     curvature = (big_t - t_end) / t_end**2  # tau(t) = t + curvature t^2, tau(t_end) = T
+
+    def clock(times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Demonstration time tau and the pace tau' at `times`."""
+        return times + curvature * times * times, 1.0 + 2.0 * curvature * times
+
     t = np.arange(frames + 1) * h
-    tau = np.minimum(t + curvature * t * t, big_t)
-    pace = 1.0 + 2.0 * curvature * t
+    tau, pace = clock(t)
+    tau = np.minimum(tau, big_t)  # the last frame's rounding: never past the demonstration
     demo_t = np.arange(n + 1) * h
     swing = demo.swing_states
     theta = CubicHermiteSpline(demo_t, swing[:, 0], swing[:, 1])
     x = CubicHermiteSpline(demo_t, swing[:, 2], swing[:, 3])
     states = np.column_stack([theta(tau), theta(tau, 1) * pace, x(tau), x(tau, 1) * pace])
     mid = t[:-1] + 0.5 * h
-    tau_mid, pace_mid = mid + curvature * mid * mid, 1.0 + 2.0 * curvature * mid
+    tau_mid, pace_mid = clock(mid)
     demo_accel = np.interp(tau_mid, demo_t[:-1] + 0.5 * h, demo.swing_accel)
     accel = demo_accel * pace_mid**2 + x(tau_mid, 1) * 2.0 * curvature
     return states, accel
@@ -348,7 +366,8 @@ def optimise_knots(
     matrix, such as `PlanProblem.system`). With `unbounded_first`, MINPACK's
     Levenberg-Marquardt (scipy's "lm") first solves without the box: a minimum inside the box
     is one of the boxed problem too, and is returned; otherwise the boxed method goes on from
-    it, clipped. `iterations` counts the evaluations of both.
+    it, clipped. `iterations` counts the evaluations of both, at most `max_iterations`
+    (one more if the first pass used them all).
     """
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
@@ -365,17 +384,6 @@ def optimise_knots(
     def jacobian(q: np.ndarray) -> np.ndarray:
         return evaluate(q)[1]
 
-    start, evaluations = np.clip(knots0, -bound, bound), 0
-    if unbounded_first:
-        # MINPACK iterates in compiled code: on the two-pump problem (0.2 ms per evaluation)
-        # trf's own Python, about 0.19 ms per iteration, was as much again (measured: 17.5 ms
-        # with trf alone, 10.0 ms with "lm", 42 evaluations against 44, the same optimum).
-        free = least_squares(residuals, start, jac=jacobian, method="lm", x_scale=1.0,
-                             ftol=1e-6, max_nfev=max_iterations)
-        evaluations = int(free.nfev)
-        if np.all(np.abs(free.x) <= bound):
-            return free.x, float(2 * free.cost), evaluations
-        start = np.clip(free.x, -bound, bound)
     # x_scale 1, a trust region of the same size for every knot: the knots are one quantity
     # (the hand's acceleration, one bound). Scaling by the Jacobian's columns (Moré's "jac")
     # shrinks the steps of the knots with large columns, on a long horizon the early ones,
@@ -384,8 +392,20 @@ def optimise_knots(
     # ftol 1e-6 (scipy: 1e-8): the last evaluations changed the cost by less than that
     # relative amount (measured: 2e-7 on the two-pump problem, 1e-8 on the others; the hand
     # acceleration by at most 0.011 m/s^2), and cost 5 of 49 on the two-pump problem.
-    result = least_squares(residuals, start, jac=jacobian, bounds=(-bound, bound), method="trf",
-                           x_scale=1.0, ftol=1e-6, max_nfev=max_iterations)
+    options = {"jac": jacobian, "x_scale": 1.0, "ftol": 1e-6}
+    start, evaluations = np.clip(knots0, -bound, bound), 0
+    if unbounded_first:
+        # MINPACK iterates in compiled code: on the two-pump problem (0.2 ms per evaluation)
+        # trf's own Python, about 0.19 ms per iteration, was as much again (measured: 17.5 ms
+        # with trf alone, 10.0 ms with "lm", 42 evaluations against 44, the same optimum).
+        free = least_squares(residuals, start, method="lm", max_nfev=max_iterations, **options)
+        evaluations = int(free.nfev)
+        if np.all(np.abs(free.x) <= bound):
+            return free.x, float(2 * free.cost), evaluations
+        start = np.clip(free.x, -bound, bound)
+    # Whatever the first pass used comes out of the same budget of evaluations.
+    result = least_squares(residuals, start, bounds=(-bound, bound), method="trf",
+                           max_nfev=max(max_iterations - evaluations, 1), **options)
     return result.x, float(2 * result.cost), evaluations + int(result.nfev)
 
 
@@ -445,8 +465,8 @@ def plan_problem(
         last = np.asarray(last_accel, dtype=float)
         step_scale = np.sqrt(settings.step_weight)
 
-    def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """All residuals, the Jacobian of those not affine in q (in order), the sensitivities."""
+    def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All residuals and the Jacobian of those not affine in q (in order)."""
         accel = basis @ q
         run = rollout(predict, start, accel, basis)
         states, sens = run.states, run.sensitivities
@@ -462,24 +482,30 @@ def plan_problem(
         jacobian = np.vstack([(sens[1:, :2] * root_state[:2, None]).reshape(-1, q.size),
                               sens[-1, :2] * root_transition[:2, None],
                               ws * (beyond * np.sign(stop))[:, None] * jac_stop, jac_support])
-        return np.concatenate(residuals), jacobian, sens
+        return np.concatenate(residuals), jacobian
 
-    residuals, _, sens = evaluate(seed)
-    affine_rows = [(sens[1:, 2:] * root_state[2:, None]).reshape(-1, seed.size),
-                   sens[-1, 2:] * root_transition[2:, None], basis * np.sqrt(reward.control)]
-    hand = np.zeros((n + 1, 4), dtype=bool)
-    hand[:, 2:] = True
-    affine = np.r_[hand.ravel(), np.ones(n, bool), np.zeros(residuals.size - 5 * n - 4, bool)]
+    hand_sens = hand_sensitivities(basis)
+    affine_rows = [(hand_sens[1:] * root_state[2:, None]).reshape(-1, seed.size),
+                   hand_sens[-1] * root_transition[2:, None], basis * np.sqrt(reward.control)]
     if stepping:
         affine_rows.append(step_scale * basis)
-        affine[-n:] = True
     affine_jacobian = np.vstack(affine_rows)
     affine_gram = affine_jacobian.T @ affine_jacobian
-    fixed, varying = np.flatnonzero(affine), np.flatnonzero(~affine)
+
+    @functools.cache
+    def split(size: int) -> tuple[np.ndarray, np.ndarray]:
+        """Indices of the affine residuals and of the others, among all `size` of them."""
+        affine = np.zeros(size, dtype=bool)
+        affine[: 4 * (n + 1)].reshape(n + 1, 4)[:, 2:] = True  # the hand's tracking
+        affine[4 * (n + 1): 5 * n + 4] = True  # the effort
+        if stepping:
+            affine[-n:] = True
+        return np.flatnonzero(affine), np.flatnonzero(~affine)
 
     def residuals_and_jacobian(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All residuals at q and their whole Jacobian."""
-        residuals, jacobian_varying, _ = evaluate(q)
+        residuals, jacobian_varying = evaluate(q)
+        fixed, varying = split(residuals.size)
         jacobian = np.empty((residuals.size, q.size))
         jacobian[fixed], jacobian[varying] = affine_jacobian, jacobian_varying
         return residuals, jacobian
@@ -488,7 +514,8 @@ def plan_problem(
         """The least squares at q compressed to K + 1 rows, for the solver."""
         # The Cholesky factor R of the Gram matrix [J r]^T [J r] is the QR factor of [J r]
         # (`compressed`), from the constant J_a^T J_a and one product with the other rows.
-        residuals, jacobian_varying, _ = evaluate(q)
+        residuals, jacobian_varying = evaluate(q)
+        fixed, varying = split(residuals.size)
         rows = np.column_stack([jacobian_varying, residuals[varying]])
         gram = rows.T @ rows
         cross = affine_jacobian.T @ residuals[fixed]

@@ -39,3 +39,15 @@ def test_the_quick_bench_writes_every_key(tmp_path):
     # would not agree to 1%; this is a check of the problem, not of the speed).
     assert results["ipopt_parametric_one_pump_status"] == "Solve_Succeeded"
     assert abs(results["plan_vs_ipopt_cost_ratio"] - 1.0) < 0.01
+
+
+def test_stage_entry_points_leave_the_heavy_libraries_to_their_work():
+    """Importing a stage entry point loads neither scikit-learn nor python-control (about 1 s
+    each): they come with the fit and the balance design that use them (the import target)."""
+    import subprocess
+
+    code = ("import sys; import " + ", ".join(bench.STAGE_MODULES) + "; "
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sklearn', 'control'}))")
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True, cwd=bench.PROJECT_ROOT).stdout.strip()
+    assert loaded == "[]"

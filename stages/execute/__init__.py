@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -80,13 +81,18 @@ class HandServo(ABC):
         self.position, self.velocity = world.hand_position(), 0.0
 
     @abstractmethod
-    def control(self, accel: float, position: float, velocity: float) -> float:
-        """The actuator's control for the reference (position, velocity, accel) now."""
+    def controller(self) -> Callable[[float, float, float], float]:
+        """The actuator's control law: (accel, position, velocity) of the reference -> control.
 
-    def frame(self, accel: float, seen: list) -> None:
+        A function rather than a method: it runs every physics step, where a closure over
+        its constants and MuJoCo's arrays costs half what a method's attribute lookups do.
+        """
+
+    def frame(self, accel: float, seen_after: int) -> tuple[float, float]:
         """Track a constant commanded acceleration over one 60 Hz frame of physics steps.
 
-        Appends the true (theta, x) after every physics step to `seen` (what a camera could see).
+        Returns the true (theta, x) after physics step `seen_after` (1 to substeps) of the
+        frame: what the camera sees then (see `vision_timing`).
         """
         world = self.world
         model, data = world.model, world.data
@@ -97,7 +103,7 @@ class HandServo(ABC):
         h, limit, step, control = world.timestep, world.workspace, mujoco.mj_step, self.control
         half_h2, h_accel = 0.5 * h * h * accel, h * accel
         position, velocity = self.position, self.velocity
-        for _ in range(world.substeps):
+        for substep in range(1, world.substeps + 1):
             ctrl[actuator] = control(accel, position, velocity)
             step(model, data)
             position += h * velocity + half_h2
@@ -105,8 +111,22 @@ class HandServo(ABC):
             if abs(position) > limit:
                 # The controller's own software limit: the reference never leaves the workspace.
                 position, velocity = min(max(position, -limit), limit), 0.0
-            seen.append((sign * (float(qpos[hinge_q]) - upright), float(qpos[slider_q])))
+            if substep == seen_after:
+                seen = (sign * (float(qpos[hinge_q]) - upright), float(qpos[slider_q]))
         self.position, self.velocity = position, velocity
+        return seen
+
+
+def vision_timing(delay_steps: int, substeps: int) -> tuple[int, int]:
+    """When the camera's image of frame k was taken: (frames before k, physics step in it).
+
+    Vision at frame k sees the state `delay_steps` physics steps before it, after step
+    substeps * k - delay_steps: step `seen_after` (1 to substeps) of frame k - `frames_back`
+    (before the trial, the robot at rest where it starts). Only that step of each frame is
+    recorded.
+    """
+    seen_after = -delay_steps % substeps or substeps
+    return (delay_steps + seen_after) // substeps, seen_after
 
 
 class MassServo(HandServo):
@@ -116,14 +136,19 @@ class MassServo(HandServo):
         """Gains and the hand's mass from the robot config."""
         super().__init__(world, robot)
         self.mass = robot.hand.mass_kg
-        data = world.data
-        self._qpos, self._qvel = data.qpos, data.qvel
-        self._slider_q, self._slider_v = world.addresses()[:2]
+        self.control = self.controller()
 
-    def control(self, accel: float, position: float, velocity: float) -> float:
+    def controller(self) -> Callable[[float, float, float], float]:
         """The force: the hand's mass times accel plus PD on the reference."""
-        return (self.mass * accel + self.kp * (position - float(self._qpos[self._slider_q]))
-                + self.kv * (velocity - float(self._qvel[self._slider_v])))
+        mass, kp, kv = self.mass, self.kp, self.kv
+        qpos, qvel = self.world.data.qpos, self.world.data.qvel
+        slider_q, slider_v = self.world.addresses()[:2]
+
+        def control(accel: float, position: float, velocity: float) -> float:
+            return (mass * accel + kp * (position - float(qpos[slider_q]))
+                    + kv * (velocity - float(qvel[slider_v])))
+
+        return control
 
 
 class ModelServo(HandServo):
@@ -140,9 +165,14 @@ class ModelServo(HandServo):
         super().__init__(world, robot)
         if world.drive.servo:
             self.kp = self.kv = 0.0
+        self.control = self.controller()
 
-    def control(self, accel: float, position: float, velocity: float) -> float:
+    def controller(self) -> Callable[[float, float, float], float]:
         """The control for the reference, from the model at the current state."""
+        return self._control
+
+    def _control(self, accel: float, position: float, velocity: float) -> float:
+        """Inverse dynamics at the current state, PD on the reference, the actuator's control."""
         world = self.world
         mujoco.mj_forward(world.model, world.data)
         x, x_dot = world.hand_position(), world.hand_velocity()
@@ -179,17 +209,15 @@ def execute(
         hand_motion, predict_forward=vision.predict_forward,
     )
     servo = (ModelServo if robot.path else MassServo)(world, robot)
-    # True (theta, x) at every physics step, so vision can look `delay_steps` into the past;
-    # before the trial the robot was at rest where it starts.
-    history = [tuple(start[[0, 2]])] * (delay_steps + 1)
+    # The true (theta, x) each frame's camera image shows (`vision_timing`); before the trial
+    # the robot was at rest where it starts.
+    frames_back, seen_after = vision_timing(delay_steps, world.substeps)
+    seen_by_frame = [tuple(start[[0, 2]])] * frames_back
 
     t = np.arange(n_frames + 1) * FRAME_DT
-    true_states = np.empty((n_frames + 1, 4))
     estimated = np.empty((n_frames + 1, 4))
-    measured = np.empty((n_frames + 1, 2))
     hand_accel = np.zeros(n_frames)
     mode = np.zeros(n_frames, dtype=np.int8)
-    at_limit = np.zeros(n_frames + 1, dtype=bool)
     switch = -1
     limit = world.workspace - 1e-3
 
@@ -205,16 +233,19 @@ def execute(
     # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
     # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
     near_upright = math.cos(settings.capture_angle) - 1e-9
+    # A frame's bookkeeping in plain floats and lists, made arrays after the trial (the same
+    # numbers as world.state()): numpy's per-element calls cost more than the arithmetic.
+    true_states, measured, at_limit, times = [], [], [], t.tolist()
     for k in range(n_frames + 1):
-        # Plain floats where a frame's bookkeeping allows (the same numbers as world.state()).
         x = float(qpos[slider_q])
-        true_states[k] = (sign * (float(qpos[hinge_q]) - upright), sign * float(qvel[hinge_v]),
-                          x, qvel[slider_v])
-        at_limit[k] = abs(x) >= limit
-        (angle, position), (angle_noise, position_noise) = history[-1 - delay_steps], noise[k]
-        measured[k] = seen = (angle + angle_noise, position + position_noise)
-        estimator.update(t[k] - delay, seen)
-        estimated[k] = estimator.estimate(t[k])
+        true_states.append((sign * (float(qpos[hinge_q]) - upright), sign * float(qvel[hinge_v]),
+                            x, float(qvel[slider_v])))
+        at_limit.append(abs(x) >= limit)
+        (angle, position), (angle_noise, position_noise) = seen_by_frame[k], noise[k]
+        seen = (angle + angle_noise, position + position_noise)
+        measured.append(seen)
+        estimator.update(times[k] - delay, seen)
+        estimated[k] = estimator.estimate(times[k])
         if k == n_frames:
             break
         if (switch < 0 and balance is not None and math.cos(estimated[k, 0]) > near_upright
@@ -239,13 +270,13 @@ def execute(
         u = min(max(float(u), lowest), highest)
         commands.set(k, u)
         velocity_before = world.hand_velocity()
-        servo.frame(u, history)
-        hand_accel[k] = (world.hand_velocity() - velocity_before) / FRAME_DT
+        seen_by_frame.append(servo.frame(u, seen_after))
+        hand_accel[k] = accel = (world.hand_velocity() - velocity_before) / FRAME_DT
         if hand_motion is not commands:
-            hand_motion.set(k, hand_accel[k])
+            hand_motion.set(k, accel)
     return TrialRecord(
-        t=t, true_states=true_states, measured_t=t - delay,
-        measured=measured, estimated=estimated, commanded=commands.values[:n_frames].copy(),
-        hand_accel=hand_accel,
-        mode=mode, at_limit=at_limit, switch_frame=switch, open_loop_frames=n_open,
+        t=t, true_states=np.array(true_states), measured_t=t - delay,
+        measured=np.array(measured), estimated=estimated,
+        commanded=commands.values[:n_frames].copy(), hand_accel=hand_accel, mode=mode,
+        at_limit=np.array(at_limit), switch_frame=switch, open_loop_frames=n_open,
     )

@@ -14,9 +14,9 @@ Balance: a local linear model of the Eq. 3 form fitted to balancing data; its LQ
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from sklearn.linear_model import LinearRegression
 
 from pipeline.vocabulary import (
     FRAME_DT,
@@ -27,8 +27,14 @@ from pipeline.vocabulary import (
     TaskModel,
     TrialRecord,
 )
-from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression, tune_bandwidths
 from stages.ingest import smooth
+
+if TYPE_CHECKING:
+    from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression
+
+# scikit-learn (about 1 s to import) is imported where a model is fitted, not with the stage:
+# every entry point that only names the stage's vocabulary (the DVC stages' argument checks,
+# the planner's Eq. 1 model) would pay for it.
 
 # Columns of a training row: the trial and frame k, the state and command at frame k, and
 # theta, theta_dot at frame k+1.
@@ -116,13 +122,19 @@ def _gravity_term(rows: np.ndarray, angle_at: str) -> np.ndarray:
     return np.sin(theta) + rows[:, U_K] * np.cos(theta) / GRAVITY
 
 
+def linear_coefficients(features: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """Linear regression without an intercept (scikit-learn's): the coefficients."""
+    from sklearn.linear_model import LinearRegression
+
+    return LinearRegression(fit_intercept=False).fit(features, targets).coef_.astype(float)
+
+
 def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> TaskModel:
     """Eq. 1 by linear regression (no intercept) on `window`-frame sums (see `window_sums`)."""
     features, targets = window_sums(rows, angle_at, window)
     if len(targets) < 2:
         features, targets = window_sums(rows, angle_at, 1)
-    regression = LinearRegression(fit_intercept=False).fit(features, targets)
-    alpha1, alpha2 = (float(v) for v in regression.coef_)
+    alpha1, alpha2 = (float(v) for v in linear_coefficients(features, targets))
     return TaskModel(kind="parametric", alpha1=alpha1, alpha2=alpha2, n_frames=int(len(rows)),
                      angle_at=angle_at)
 
@@ -159,6 +171,8 @@ def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def local_model(model: TaskModel, rows: np.ndarray) -> LocallyWeightedRegression:
     """The fitted LWR estimator of a nonparametric task model on its training rows."""
+    from stages.fit.lwr import LocallyWeightedRegression
+
     inputs, targets = lwr_data(rows)
     # JSON has no infinity: an input left out is stored as null.
     bandwidths = tuple(np.inf if model.bandwidths[name] is None else model.bandwidths[name]
@@ -188,6 +202,8 @@ def affine_input(local_form: str | None) -> int | None:
 
 def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskModel:
     """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7)."""
+    from stages.fit.lwr import tune_bandwidths
+
     inputs, targets = lwr_data(rows)
     if settings.bandwidths is None:
         used = np.isin(LWR_INPUTS, settings.inputs)
@@ -287,7 +303,6 @@ def fit_balance(data: BalanceData, q: list[float], r: float,
     """§5: fit Eq. 3 to balancing data by linear regression, then design the Eq. 5 policy for
     the robot's servo (`fit_servo`; None: a hand that does what it is told)."""
     features = np.column_stack([data.states[:-1], data.accel[:-1]])
-    regression = LinearRegression(fit_intercept=False).fit(features, data.states[1:, 1])
-    coefficients = regression.coef_.astype(float)
+    coefficients = linear_coefficients(features, data.states[1:, 1])
     return BalancePolicy(coefficients=coefficients,
                          gain=balance_gain(coefficients, q, r, servo))

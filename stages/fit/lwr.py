@@ -190,16 +190,25 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         within = distance2 <= self.cutoff**2
         w = np.where(within if mask is None else within & mask, np.exp(-0.5 * distance2), 0.0)
         a_h = h[angular]
-        features = [np.ones(z.shape[:2] + (1,)), z[..., linear],
-                    (stored_sin - q_sin[:, None, :]) / a_h,
-                    (stored_cos - q_cos[:, None, :]) / a_h]
+        # The local features written into one array (fewer numpy calls than a concatenation:
+        # a planner's rollout asks one query at a time, and numpy's per-call overhead is most
+        # of such a query's time).
+        n_linear, n_angular = self.n_linear_, self.n_angular_
+        design = np.empty(z.shape[:2] + (self.regulariser_.shape[0],))
+        design[..., 0] = 1.0
+        sin_at, cos_at = 1 + n_linear, 1 + n_linear + n_angular
+        end = cos_at + n_angular
+        design[..., 1:sin_at] = z[..., linear]
+        design[..., sin_at:cos_at] = (stored_sin - q_sin[:, None, :]) / a_h
+        design[..., cos_at:end] = (stored_cos - q_cos[:, None, :]) / a_h
         if self.affine_:
             # Products of the centred control with the other local features: the local model
             # is affine in the control, y ~ f(s) + g(s) u, with g varying across the kernel
             # as well (a hand's effect on the pendulum changes with its angle).
             u = z[..., self.control_:self.control_ + 1]
-            features += [u * z[..., self.others_], u * features[2], u * features[3]]
-        design = np.concatenate(features, axis=2)
+            others = end + self.others_.size
+            design[..., end:others] = u * z[..., self.others_]
+            design[..., others:] = u * design[..., sin_at:end]
         # Batched matrix products rather than einsum: these small per-query systems are where
         # the planner's rollouts and the cross-validation spend their time.
         weighted_t = (design * w[..., None]).transpose(0, 2, 1)
@@ -207,31 +216,28 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         # One solve for the fit (rhs) and for A^-1 e0 (the weights' effect on the prediction).
         rhs = np.zeros(normal.shape[:2] + (2 if derivatives else 1,))
         rhs[..., 0] = (weighted_t @ y[..., None])[..., 0]
+        support = w.sum(axis=1)
         if not derivatives:
             beta = np.linalg.solve(normal, rhs)[..., 0]
-            return LocalFit(value=beta[:, 0], gradient=None, support=w.sum(axis=1),
+            return LocalFit(value=beta[:, 0], gradient=None, support=support,
                             support_gradient=None)
         rhs[:, 0, 1] = 1.0
         solved = np.linalg.solve(normal, rhs)
         beta = solved[..., 0]
         fitted_and_s = design @ solved  # (Q, K, 2): the fit at each point, and s_i
-        residual = y - fitted_and_s[..., 0]
-        s = fitted_and_s[..., 1]
         # sum_i w_i r_i s_i z_i (the moving weights' term) and sum_i w_i z_i (the support's
         # gradient) in one product.
-        moving, support_moving = np.moveaxis(np.stack([w * residual * s, w], axis=1) @ z / h,
-                                             1, 0)
-        n_linear, n_angular = self.n_linear_, self.n_angular_
-        slope = np.empty((len(queries), used.size))
-        slope[:, linear] = beta[:, 1:1 + n_linear] / h[linear]
-        b_sin = beta[:, 1 + n_linear:1 + n_linear + n_angular]
-        b_cos = beta[:, 1 + n_linear + n_angular:1 + n_linear + 2 * n_angular]
-        slope[:, angular] = (b_sin * q_cos - b_cos * q_sin) / a_h
+        weights = np.empty((len(queries), 2, w.shape[1]))
+        weights[:, 0] = w * (y - fitted_and_s[..., 0]) * fitted_and_s[..., 1]
+        weights[:, 1] = w
+        moving = weights @ z / h
         gradient = np.zeros(queries.shape)
-        gradient[:, used] = slope + moving
-        support = w.sum(axis=1)
         support_gradient = np.zeros(queries.shape)
-        support_gradient[:, used] = support_moving
+        gradient[:, used[linear]] = beta[:, 1:sin_at] / h[linear] + moving[:, 0, linear]
+        gradient[:, used[angular]] = ((beta[:, sin_at:cos_at] * q_cos
+                                       - beta[:, cos_at:end] * q_sin) / a_h
+                                      + moving[:, 0, angular])
+        support_gradient[:, used] = moving[:, 1]
         return LocalFit(value=beta[:, 0], gradient=gradient, support=support,
                         support_gradient=support_gradient)
 

@@ -25,6 +25,10 @@ learners:
   # the same, with the balance controller designed for the servo the trials show and the
   # estimator's pendulum length calibrated on them (off by default: conf/config.yaml, balance)
   calibrated: ["balance.servo_model=true", "robot.estimator.calibrate_length=true"]
+  # and Eq. 1 fitted on the hand's own (encoder) accelerations, the plan driving the hand
+  # through the servo identified on the trials (model.hand_from; conf/model)
+  through_servo: ["balance.servo_model=true", "robot.estimator.calibrate_length=true",
+                  "model.hand_from=encoders"]
 # The model-free baseline: the cross-entropy method on the planner's spline knots (the same
 # knot spacing over the demonstration's swing-up), from the demonstration's knots, every
 # candidate scored by a real trial's Eq. 6 cost. The first generation holds the demonstration's

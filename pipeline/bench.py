@@ -184,7 +184,7 @@ def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int
                                                "g": ca.vertcat(*gaps)},
                        {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
                         "ipopt.max_iter": 3000})
-    seed_states = rollout(problem.predict, START, problem.basis @ problem.seed).states[1:]
+    seed_states = rollout(problem.predict, START, problem.hand_basis @ problem.seed).states[1:]
     x0 = np.concatenate([problem.seed, seed_states.ravel()])
     bound = problem.bound
     lower = np.r_[np.full(p, -bound), np.full(4 * n, -np.inf)]

@@ -102,7 +102,8 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
             record = execute(robot, accel, balance, run, rng_for(config, TRIAL_SEED, k), world)
             records.append(record)
             rows = np.vstack([rows, training_rows(record, k, config.model.trial_smoothing,
-                                                  config.model.after_plan_s)])
+                                                  config.model.after_plan_s,
+                                                  config.model.hand_from)])
             candidate = Plan(kind="cem", accel=accel, states=target.states, target=target,
                              knots=knots, cost=float("nan"), iterations=0,
                              reaches_capture=False)

@@ -292,12 +292,14 @@ class ModelConfig:
     window_frames: int = 6  # Eq. 1 (parametric)
     trial_smoothing: float = 1.0e-6  # smoothing-spline penalty for the robot trials' states
     after_plan_s: float = 0.0  # free swing after the plan kept as training data
+    hand_from: str = "commands"  # the model's u: commanded, or the encoders' (through a servo)
     lwr: LwrConfig = field(default_factory=LwrConfig)  # nonparametric
 
     def __post_init__(self) -> None:
         _at_least("model.window_frames", self.window_frames, 1)
         _one_of("model.kind", self.kind, ("parametric", "nonparametric"))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
+        _one_of("model.hand_from", self.hand_from, ("commands", "encoders"))
         _positive("model.trial_smoothing", self.trial_smoothing)
         _non_negative("model.after_plan_s", self.after_plan_s)
 

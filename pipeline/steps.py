@@ -189,14 +189,18 @@ def fit(config: Config, job: Path, k: int) -> None:
     out = trial_dir(job, k) / "model.json"
     if not trial_needed(config, job, k):
         return _skip(out)
-    from stages.fit import fit_task_model
+    from stages.fit import fit_servo, fit_task_model, plannable_servo
 
     rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
     model = fit_task_model(config.model.kind, rows, config.model.angle_at,
                            config.model.window_frames, local_model_settings(config))
-    # the earlier trials' records only where the balance design uses them (balance.servo_model)
+    # the earlier trials' records only where the servo model is used (balance.servo_model,
+    # model.hand_from)
+    through_servo = config.model.hand_from == "encoders"
     records = ([io.load_record(trial_dir(job, j) / "record.npz") for j in range(1, k)]
-               if config.balance.servo_model else [])
+               if config.balance.servo_model or through_servo else [])
+    if through_servo and records:
+        model = dataclasses.replace(model, servo=plannable_servo(fit_servo(records)))
     io.write_json(out, {"task_model": model, "balance": balance_policy(config, job, records),
                         "estimator_length_m": estimator_length(config, rows)})
 
@@ -397,7 +401,8 @@ def evaluate(config: Config, job: Path, k: int) -> None:
                                  adjust, config.capture.angle_rad, chooser)
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
-    rows = training_rows(record, k, config.model.trial_smoothing, config.model.after_plan_s)
+    rows = training_rows(record, k, config.model.trial_smoothing, config.model.after_plan_s,
+                         config.model.hand_from)
     io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
 
 

@@ -100,6 +100,10 @@ class TaskModel:
     ridge: float | None = None
     cutoff: float | None = None
     local_form: str | None = None  # nonparametric: "control_affine" or "linear"
+    # Beyond the paper (model.hand_from = encoders): the model's u is the hand's own
+    # acceleration, and the planner drives it through this servo model, (p1, p2, b0, b1) of
+    # `stages.fit.fit_servo`; None: u is the command.
+    servo: list[float] | None = None
 
 
 @dataclass(frozen=True)

@@ -17,3 +17,8 @@ after_plan_s: 0.0
 # Eq. 1 options, unused by this model (every model config has the same keys for DVC's params).
 angle_at: mid_frame
 window_frames: 6
+# The model's u (beyond the paper: encoders): the commanded hand acceleration, as in the paper
+# (the model absorbs the servo's tracking errors), or the hand's own acceleration from its joint
+# sensors, the plan then driving the hand through the servo identified on the trials
+# (`stages.fit.fit_servo`, `stages.plan.hand_motion`).
+hand_from: commands

@@ -18,3 +18,8 @@ window_frames: 6
 trial_smoothing: 1.0e-6
 # Seconds of the free swing after the plan (no balance controller) also kept as training data.
 after_plan_s: 0.0
+# The model's u (beyond the paper: encoders): the commanded hand acceleration, as in the paper
+# (the model absorbs the servo's tracking errors), or the hand's own acceleration from its joint
+# sensors, the plan then driving the hand through the servo identified on the trials
+# (`stages.fit.fit_servo`, `stages.plan.hand_motion`).
+hand_from: commands

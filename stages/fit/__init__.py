@@ -38,8 +38,12 @@ TRIAL, FRAME, THETA_K, THETA_DOT_K, U_K, THETA_NEXT, THETA_DOT_NEXT = 0, 1, 2, 3
 
 
 def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
-                  after_plan_s: float = 0.0) -> np.ndarray:
+                  after_plan_s: float = 0.0, hand_from: str = "commands") -> np.ndarray:
     """Regression rows from one trial's swing-up segment, as the robot itself observed it.
+
+    u is the commanded hand acceleration (the paper's), or with `hand_from` "encoders" the
+    acceleration the hand really made over the frame (its joint sensors'; beyond the paper,
+    see `fit_servo`).
 
     States come from smoothing the trial's vision measurements offline (stamped at capture
     time, so the delay drops out). Kept: open-loop frames before the balance controller took
@@ -59,8 +63,9 @@ def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
     keep = frames[covered[frames] & ~record.at_limit[frames] & ~record.at_limit[frames + 1]]
     if keep.size == 0:
         return np.empty((0, len(ROW_COLUMNS)))
+    hand = record.hand_accel if hand_from == "encoders" else record.commanded
     return np.column_stack([
-        np.full(keep.size, trial), keep, states_at[keep], record.commanded[keep],
+        np.full(keep.size, trial), keep, states_at[keep], hand[keep],
         states_at[keep + 1, 0], states_at[keep + 1, 1],
     ])
 
@@ -280,6 +285,17 @@ def fit_servo(records: list[TrialRecord]) -> np.ndarray | None:
     if len(rows) < 8:
         return None
     return np.linalg.lstsq(np.array(rows), np.array(targets), rcond=None)[0]
+
+
+def plannable_servo(servo: np.ndarray | None) -> list[float] | None:
+    """The servo model if the planner can drive the hand through it: stable (both poles inside
+    the unit circle), or None."""
+    if servo is None:
+        return None
+    p1, p2, _, _ = servo
+    if np.max(np.abs(np.roots([1.0, -p1, -p2]))) >= 1.0:
+        return None
+    return [float(v) for v in servo]
 
 
 def fit_balance(data: BalanceData, q: list[float], r: float,

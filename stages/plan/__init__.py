@@ -19,6 +19,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, make_interp_spline
 from scipy.linalg.lapack import dtbtrs
 from scipy.optimize import least_squares
+from scipy.signal import lfilter
 from threadpoolctl import ThreadpoolController
 
 from pipeline.task import Eq6Weights, in_capture_region
@@ -72,6 +73,19 @@ class PlannerSettings:
     # Trust region on the step from the last executed hand motion: weight on (u - u_last)^2
     # per frame (0: off), so that the plan stays where the last trial gave the model data.
     step_weight: float = 0.0
+
+
+def hand_motion(servo: list[float], commands: np.ndarray) -> np.ndarray:
+    """The hand's accelerations for commands (per frame, along axis 0) through a servo model.
+
+    Beyond the paper: Eq. 1 fitted with the commanded acceleration cannot represent the
+    servo's lag (measured on drawn plants with 0.031-0.040 s of actuator lag: every plan
+    undershot, the Δθ search short of the energy by trial 8); with model.hand_from = encoders
+    the model is fitted on the hand's own accelerations and the plan drives them through
+    the servo identified on the trials (`stages.fit.fit_servo`).
+    """
+    p1, p2, b0, b1 = servo
+    return lfilter([b0, b1], [1.0, -p1, -p2], commands, axis=0)
 
 
 def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
@@ -437,13 +451,15 @@ class PlanProblem:
     `residuals_and_jacobian(q)` gives the residuals whose squared sum is the cost at knots q
     and their exact Jacobian, `system(q)` the same least squares compressed to K + 1 rows
     (what the solver sees: same cost, gradient and Gauss-Newton matrix); `seed` is the
-    demonstration's hand motion as knots; `basis` maps knots to per-frame accelerations;
+    demonstration's hand motion as knots; `basis` maps knots to per-frame commanded
+    accelerations, `hand_basis` to the hand's (through the model's servo, if it has one);
     `bound` is the knots' box (the acceleration limit).
     """
 
     predict: ThetaDotModel
     start: np.ndarray
     basis: np.ndarray
+    hand_basis: np.ndarray  # knots to the hand's accelerations: `basis`, or through a servo
     seed: np.ndarray
     bound: float
     residuals_and_jacobian: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
@@ -474,6 +490,13 @@ def plan_problem(
     predict = theta_dot_model(model, rows)
     n = target.states.shape[0] - 1
     basis, seed = target_knots(target, settings.knot_spacing_frames)
+    # What the hand does with the knots' commands (`basis`): the commands themselves, or with
+    # a servo model (model.hand_from = encoders) its response; the rollout, the hand's
+    # tracking and the workspace terms see the hand's motion, the effort, step and box the
+    # commands. The seed is then the knots whose response is the demonstrated hand motion.
+    hand_basis = basis if model.servo is None else hand_motion(model.servo, basis)
+    if model.servo is not None:
+        seed = np.linalg.lstsq(hand_basis, target.accel, rcond=None)[0]
     start = np.asarray(start, dtype=float)
     limit = settings.workspace_m - settings.workspace_margin_m
     ws = np.sqrt(settings.workspace_weight)
@@ -488,7 +511,7 @@ def plan_problem(
     def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All residuals and the Jacobian of those not affine in q (in order)."""
         accel = basis @ q
-        run = rollout(predict, start, accel, basis)
+        run = rollout(predict, start, hand_basis @ q, hand_basis)
         states, sens = run.states, run.sensitivities
         stop, d_stop = stopping_point(states[1:], settings.braking_accel)
         excess = np.abs(stop) - limit
@@ -504,7 +527,7 @@ def plan_problem(
                               ws * (beyond * np.sign(stop))[:, None] * jac_stop, jac_support])
         return np.concatenate(residuals), jacobian
 
-    hand_sens = hand_sensitivities(basis)
+    hand_sens = hand_sensitivities(hand_basis)
     affine_rows = [(hand_sens[1:] * root_state[2:, None]).reshape(-1, seed.size),
                    hand_sens[-1] * root_transition[2:, None], basis * np.sqrt(reward.control)]
     if stepping:
@@ -549,7 +572,7 @@ def plan_problem(
             return compressed(*residuals_and_jacobian(q))
         return factor[:, -1], factor[:, :-1]
 
-    return PlanProblem(predict=predict, start=start, basis=basis, seed=seed,
+    return PlanProblem(predict=predict, start=start, basis=basis, hand_basis=hand_basis, seed=seed,
                        bound=settings.accel_limit, residuals_and_jacobian=residuals_and_jacobian,
                        system=system)
 
@@ -581,7 +604,8 @@ def plan_swing_up(
         # The knots are bounded, the cubic spline between them can overshoot: never plan
         # beyond it.
         accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)
-        states = rollout(problem.predict, problem.start, accel).states
+        hand = accel if model.servo is None else hand_motion(model.servo, accel)
+        states = rollout(problem.predict, problem.start, hand).states
     return Plan(
         kind="planned", accel=accel, states=states, target=target, knots=knots, cost=cost,
         iterations=iterations,

@@ -80,6 +80,7 @@ stages:
         - model.kind
         - model.angle_at
         - model.window_frames
+        - model.hand_from
         - model.lwr.bandwidths
         - model.lwr.oversmoothing
         - model.lwr.ridge
@@ -173,6 +174,7 @@ stages:
         - robot.hand
         - model.trial_smoothing
         - model.after_plan_s
+        - model.hand_from
         - trials.max
       outs:
         - outputs/trials/${key}/evaluation.json

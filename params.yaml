@@ -60,6 +60,7 @@ model:
   window_frames: 6
   trial_smoothing: 1.0e-06
   after_plan_s: 0.0
+  hand_from: commands
   lwr:
     inputs:
     - theta

@@ -156,3 +156,35 @@ def test_the_estimator_is_calibrated_on_the_trials(calibrated_job, config):
         config.robot.estimator.length_m)
     length = io.read_json(folder / "trials" / "2" / "model.json")["estimator_length_m"]
     assert length == pytest.approx(config.robot.pendulum.effective_length_m, rel=0.03)
+
+
+@pytest.fixture(scope="module")
+def through_servo_job(tmp_path_factory):
+    """Seed 1 on the default robot with 0.035 s of servo lag, the calibrated options and
+    Eq. 1 on the hand's own accelerations (conf/robustness.yaml's `through_servo` learner)."""
+    from pipeline.config import compose
+    from pipeline.steps import run_trials
+
+    config = compose(["seed=1", "tracking=off", "balance.servo_model=true",
+                      "robot.estimator.calibrate_length=true", "model.hand_from=encoders",
+                      "robot.servo.lag_s=0.035"])
+    folder = tmp_path_factory.mktemp("through_servo")
+    return folder, run_trials(config, folder)
+
+
+def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_servo_job):
+    """model.hand_from = encoders: the database holds the hand's own accelerations, trial 2's
+    model the servo identified on trial 1 (unit gain), and its plan succeeds (measured, seeds
+    0-9 at this lag: 3 2 2 3 2 4 – 3 4 –; with the commanded accelerations 6 5 6 6 5 6 6 5 5 6)."""
+    from pipeline import io
+    from stages.fit import U_K
+
+    folder, summary = through_servo_job
+    record = io.load_record(folder / "trials" / "1" / "record.npz")
+    rows = io.read_npz(folder / "trials" / "1" / "database.npz")["rows"]
+    frames = rows[:, 1].astype(int)
+    np.testing.assert_array_equal(rows[:, U_K], record.hand_accel[frames])
+    assert not np.allclose(rows[:, U_K], record.commanded[frames], atol=0.5)
+    p1, p2, b0, b1 = io.load_model(folder / "trials" / "2" / "model.json").servo
+    assert (b0 + b1) / (1 - p1 - p2) == pytest.approx(1.0, abs=0.1)
+    assert summary["trials_to_success"] == 2

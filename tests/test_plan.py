@@ -11,6 +11,7 @@ from pipeline.vocabulary import FRAME_DT, TaskModel
 from stages.plan import (
     adjusted_target,
     final_swing_start,
+    hand_motion,
     knot_basis,
     optimise_knots,
     plan_swing_up,
@@ -40,6 +41,27 @@ def test_plan_ends_in_the_capture_region_on_its_model(config, demo, plan):
     states = rollout(theta_dot_model(MODEL), START, plan.accel).states
     np.testing.assert_allclose(plan.states, states, atol=1e-12)
     assert np.all(np.abs(plan.accel) <= config.robot.hand.accel_limit_m_s2 + 1e-9)
+
+
+def test_a_plan_through_a_servo_drives_the_hand_it_models(config, demo, plan):
+    """model.hand_from = encoders: the plan's states are the model's rollout of the servo's
+    response to the planned commands; a servo that does what it is told plans as none does,
+    a lagging one is commanded ahead of the hand's planned motion."""
+    target, settings = adjusted_target(demo, 0.0, 0.0), planner_settings(config)
+    exact = plan_swing_up(TaskModel(**{**MODEL.__dict__, "servo": [0.0, 0.0, 1.0, 0.0]}),
+                          target, START, settings)
+    np.testing.assert_allclose(exact.accel, plan.accel, atol=1e-9)
+    servo = [0.9, -0.2, 0.2, 0.1]  # unit gain: (0.2 + 0.1) / (1 - 0.9 + 0.2)
+    lagging = plan_swing_up(TaskModel(**{**MODEL.__dict__, "servo": servo}), target, START,
+                            settings)
+    hand = hand_motion(servo, lagging.accel)
+    np.testing.assert_allclose(lagging.states, rollout(theta_dot_model(MODEL), START,
+                                                       hand).states, atol=1e-12)
+    assert lagging.reaches_capture is True
+    # The hand's motion is about the plan without a servo; the commands lead it.
+    assert np.sqrt(np.mean((hand - plan.accel) ** 2)) < 0.3 * np.sqrt(np.mean(plan.accel ** 2))
+    lead = np.argmax(np.correlate(lagging.accel, hand, "full")) - (hand.size - 1)
+    assert lead < 0
 
 
 def test_planned_hand_stays_inside_workspace_minus_margin(config, plan):

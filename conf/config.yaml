@@ -29,9 +29,12 @@ balance:
   # Design Eq. 5 for the robot's servo as the trials so far show it (`stages.fit.fit_servo`:
   # commanded to realised hand acceleration, an ARX model in the controller's state). Off by
   # default, as in the paper: on 50 drawn plants (conf/robustness.yaml) it and
-  # robot.estimator.calibrate_length take the learner from 12 to 39 successes, but on the
-  # default robot the one-pump nonparametric runs lose their trial-3 catch (seeds 3, 6, 9 ran
-  # the balancing hand into its workspace limit).
+  # robot.estimator.calibrate_length take the learner from 12 to 39 successes (43 with
+  # model.hand_from=encoders), but on the default robot the one-pump nonparametric runs lose
+  # their trial-3 catch (seeds 3, 6, 9 ran the balancing hand into its workspace limit: the
+  # demonstrated hand-over needs all of the workspace, the catch reached 0.49 m of 0.5 without
+  # the options, 0.50 with them; README, Robustness). On the cart-pole with a 30 ms motor lag
+  # it alone turns 0/10 into trial 2 on seeds 0-9.
   servo_model: false
 
 smoothing:

@@ -21,5 +21,8 @@ after_plan_s: 0.0
 # The model's u (beyond the paper: encoders): the commanded hand acceleration, as in the paper
 # (the model absorbs the servo's tracking errors), or the hand's own acceleration from its joint
 # sensors, the plan then driving the hand through the servo identified on the trials
-# (`stages.fit.fit_servo`, `stages.plan.hand_motion`).
+# (`stages.fit.fit_servo`, `stages.plan.hand_motion`). Off by default: with the calibrated
+# options it takes 50 drawn plants from 39 to 43 successes, but on the paper's robot the
+# accurate plans arrive with the demonstrated transition's speed, which the catch does not
+# absorb (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 - instead of 2 on every seed; README).
 hand_from: commands

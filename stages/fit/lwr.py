@@ -115,6 +115,13 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         self.stored_ = X[:, self.used_]
         self.h_ = self.bandwidths_[self.used_]
         self.linear_ = ~self.angular_
+        # The same selections as integer indices and their bandwidths: a query indexes with
+        # them a dozen times, and a boolean mask is converted to indices at every use.
+        self.angular_cols_, self.linear_cols_ = (np.flatnonzero(self.angular_),
+                                                 np.flatnonzero(self.linear_))
+        self.angular_inputs_ = self.used_[self.angular_cols_]
+        self.linear_inputs_ = self.used_[self.linear_cols_]
+        self.angular_h_, self.linear_h_ = self.h_[self.angular_cols_], self.h_[self.linear_cols_]
         n_linear, n_angular = int(self.linear_.sum()), int(self.angular_.sum())
         self.n_linear_, self.n_angular_ = n_linear, n_angular
         width = 1 + n_linear + 2 * n_angular
@@ -178,10 +185,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         so without the ridge, which mixes the reparametrised slopes at order `ridge`).
         """
         queries = np.atleast_2d(np.asarray(X, dtype=float))
-        used, angular, linear, h = self.used_, self.angular_, self.linear_, self.h_
+        used, angular, linear, h = self.used_, self.angular_cols_, self.linear_cols_, self.h_
         stored, y, stored_sin, stored_cos, mask = self._candidates(queries)
         at = queries[:, None, used]
-        q_angle = queries[:, used[angular]]
+        q_angle = queries[:, self.angular_inputs_]
         q_sin, q_cos = np.sin(q_angle), np.cos(q_angle)
         diff = stored - at
         diff[..., angular] = wrapped(diff[..., angular])
@@ -189,7 +196,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         distance2 = (z * z).sum(axis=2)
         within = distance2 <= self.cutoff**2
         w = np.where(within if mask is None else within & mask, np.exp(-0.5 * distance2), 0.0)
-        a_h = h[angular]
+        a_h = self.angular_h_
         # The local features written into one array (fewer numpy calls than a concatenation:
         # a planner's rollout asks one query at a time, and numpy's per-call overhead is most
         # of such a query's time).
@@ -233,10 +240,11 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         moving = weights @ z / h
         gradient = np.zeros(queries.shape)
         support_gradient = np.zeros(queries.shape)
-        gradient[:, used[linear]] = beta[:, 1:sin_at] / h[linear] + moving[:, 0, linear]
-        gradient[:, used[angular]] = ((beta[:, sin_at:cos_at] * q_cos
-                                       - beta[:, cos_at:end] * q_sin) / a_h
-                                      + moving[:, 0, angular])
+        gradient[:, self.linear_inputs_] = (beta[:, 1:sin_at] / self.linear_h_
+                                            + moving[:, 0, linear])
+        gradient[:, self.angular_inputs_] = ((beta[:, sin_at:cos_at] * q_cos
+                                              - beta[:, cos_at:end] * q_sin) / a_h
+                                             + moving[:, 0, angular])
         support_gradient[:, used] = moving[:, 1]
         return LocalFit(value=beta[:, 0], gradient=gradient, support=support,
                         support_gradient=support_gradient)

@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 
 from pipeline.config import RobotConfig
-from pipeline.task import in_capture_region, wrap_angle
+from pipeline.task import in_capture_region
 from pipeline.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
 from stages.execute.world import World, build_world, pendulum_length
@@ -233,6 +233,7 @@ def execute(
     # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
     # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
     near_upright = math.cos(settings.capture_angle) - 1e-9
+    lqr_gain = -balance.gain[:4] if balance is not None else None  # Eq. 5's u = -K x
     # A frame's bookkeeping in plain floats and lists, made arrays after the trial (the same
     # numbers as world.state()): numpy's per-element calls cost more than the arithmetic.
     true_states, measured, at_limit, times = [], [], [], t.tolist()
@@ -254,8 +255,9 @@ def execute(
             switch = k
         if switch >= 0:
             state = estimated[k].copy()
-            state[0] = wrap_angle(state[0])
-            u = float(-balance.gain[:4] @ state)
+            # wrap_angle in plain floats (the same arithmetic as numpy's remainder).
+            state[0] = (float(state[0]) + math.pi) % (2 * math.pi) - math.pi
+            u = float(lqr_gain @ state)
             if balance.gain.size == 7:  # designed for the servo: its recent accelerations
                 past = (hand_accel[k - 1] if k else 0.0, hand_accel[k - 2] if k > 1 else 0.0,
                         commands.values[k - 1] if k else 0.0)

@@ -139,3 +139,19 @@ def test_the_filter_predicts_over_the_delay_with_the_hands_measured_motion(confi
         errors[source] = np.sqrt(np.mean(
             (record.estimated[10:60, 1] - record.true_states[10:60, 1]) ** 2))
     assert errors["encoders"] < 0.85 * errors["commands"]  # measured: 0.50 against 0.65 rad/s
+
+
+@pytest.mark.parametrize("delay_steps", [0, 1, 9, 10, 70, 72, 96])
+def test_vision_sees_the_physics_step_its_delay_names(delay_steps):
+    """Frame k's image is of physics step 10 k - delay (the robot at rest before the trial)."""
+    from stages.execute import vision_timing
+
+    substeps = 10
+    frames_back, seen_after = vision_timing(delay_steps, substeps)
+    assert 1 <= seen_after <= substeps
+    for k in range(20):
+        wanted = substeps * k - delay_steps
+        if k >= frames_back:
+            assert substeps * (k - frames_back) + seen_after == wanted
+        else:
+            assert wanted <= 0  # before the first physics step: the start

@@ -19,7 +19,6 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, make_interp_spline
 from scipy.linalg.lapack import dtbtrs
 from scipy.optimize import least_squares
-from scipy.signal import lfilter
 from threadpoolctl import ThreadpoolController
 
 from pipeline.task import Eq6Weights, in_capture_region
@@ -85,6 +84,8 @@ def hand_motion(servo: list[float], commands: np.ndarray) -> np.ndarray:
     the servo identified on the trials (`stages.fit.fit_servo`): on two of those plants trial
     2 succeeds, over 50 drawn plants 43 succeed instead of 39 (README, Robustness).
     """
+    from scipy.signal import lfilter  # here: scipy.signal takes 0.3 s to import, most plans none
+
     p1, p2, b0, b1 = servo
     return lfilter([b0, b1], [1.0, -p1, -p2], commands, axis=0)
 

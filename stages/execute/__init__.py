@@ -79,6 +79,7 @@ class HandServo(ABC):
         self.world = world
         self.kp, self.kv = robot.servo.kp, robot.servo.kv
         self.position, self.velocity = world.hand_position(), 0.0
+        self.control = self.controller()
 
     @abstractmethod
     def controller(self) -> Callable[[float, float, float], float]:
@@ -134,9 +135,8 @@ class MassServo(HandServo):
 
     def __init__(self, world: World, robot: RobotConfig) -> None:
         """Gains and the hand's mass from the robot config."""
+        self.mass = robot.hand.mass_kg  # before the control law is made (HandServo)
         super().__init__(world, robot)
-        self.mass = robot.hand.mass_kg
-        self.control = self.controller()
 
     def controller(self) -> Callable[[float, float, float], float]:
         """The force: the hand's mass times accel plus PD on the reference."""
@@ -164,8 +164,7 @@ class ModelServo(HandServo):
         """Gains from the robot config; the actuator's force law from the model."""
         super().__init__(world, robot)
         if world.drive.servo:
-            self.kp = self.kv = 0.0
-        self.control = self.controller()
+            self.kp = self.kv = 0.0  # read by the control law at every call
 
     def controller(self) -> Callable[[float, float, float], float]:
         """The control for the reference, from the model at the current state."""

@@ -272,7 +272,7 @@ def figure(results: dict, path: Path) -> None:
     ax_rate.set_xlabel("trial (log scale; dotted: the learner's budget)")
     ax_rate.set_ylabel("fraction of plants succeeded by this trial")
     ax_rate.set_ylim(-0.02, 1.02)
-    ax_rate.legend(fontsize=8, loc="upper left")
+    ax_rate.legend(fontsize=8, loc="upper right")  # the learners reach the upper left
     width = 0.8 / len(small)
     for i, m in enumerate(small):
         values = outcomes(results, m)

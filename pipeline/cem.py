@@ -70,7 +70,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     from stages.evaluate import evaluate_trial
     from stages.execute import execute
     from stages.execute.world import build_world
-    from stages.fit import ROW_COLUMNS, training_rows
+    from stages.fit import ROW_COLUMNS, fit_servo, training_rows
     from stages.plan import adjusted_target, target_knots
 
     job = Path(job)
@@ -81,7 +81,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     world = build_world(config.robot)
     run, judge = execution_settings(config), evaluation_settings(config)
     records, rows = [], np.empty((0, len(ROW_COLUMNS)))
-    limit = config.robot.hand.accel_limit_m_s2
+    limit = world.accel_limit  # the robot's (a user's model gives its own)
     rng = rng_for(config, CEM_SEED)
     std = np.full(mean.size, settings.sigma)
     trials: list[dict] = []
@@ -89,7 +89,8 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     while len(trials) < settings.trials:
         generation += 1
         # The learner's balance primitive and perception, from the trials so far (as steps.fit).
-        balance = balance_policy(config, job, records)
+        servo = fit_servo(records) if config.balance.servo_model and records else None
+        balance = balance_policy(config, job, servo)
         robot = calibrated_robot(config, estimator_length(config, rows))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:

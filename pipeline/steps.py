@@ -199,9 +199,10 @@ def fit(config: Config, job: Path, k: int) -> None:
     through_servo = config.model.hand_from == "encoders"
     records = ([io.load_record(trial_dir(job, j) / "record.npz") for j in range(1, k)]
                if config.balance.servo_model or through_servo else [])
-    if through_servo and records:
-        model = dataclasses.replace(model, servo=plannable_servo(fit_servo(records)))
-    io.write_json(out, {"task_model": model, "balance": balance_policy(config, job, records),
+    servo = fit_servo(records) if records else None  # one fit for both of its uses
+    if through_servo and servo is not None:
+        model = dataclasses.replace(model, servo=plannable_servo(servo))
+    io.write_json(out, {"task_model": model, "balance": balance_policy(config, job, servo),
                         "estimator_length_m": estimator_length(config, rows)})
 
 
@@ -226,16 +227,16 @@ def estimator_length(config: Config, rows) -> float:
     return length if 0.5 * designed < length < 2 * designed else designed
 
 
-def balance_policy(config: Config, job: Path, records: list | None = None):
+def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None):
     """The balance policy (Eq. 3-5) fitted to the job's ingested balancing data; with
-    `balance.servo_model`, for the servo seen in the trial records so far (none before the
-    first trial)."""
-    from stages.fit import fit_balance, fit_servo
+    `balance.servo_model`, for `servo`, the servo seen in the trial records so far
+    (`stages.fit.fit_servo`; None before the first trial)."""
+    from stages.fit import fit_balance
 
     b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
     return fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
                        list(config.balance.q), config.balance.r,
-                       fit_servo(records) if config.balance.servo_model and records else None)
+                       servo if config.balance.servo_model else None)
 
 
 def local_model_settings(config: Config):

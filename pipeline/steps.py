@@ -386,6 +386,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     record = io.load_record(folder / "record.npz")
     the_plan = io.load_plan(folder / "plan.npz")
     model = io.load_model(folder / "model.json")
+    model_json = io.read_json(folder / "model.json")  # the estimator's pendulum length
     evaluation = evaluate_trial(record, the_plan, evaluation_settings(config))
     adjust = adjust_settings(config)
     chooser = None
@@ -399,7 +400,8 @@ def evaluate(config: Config, job: Path, k: int) -> None:
                                     adjust, reward_weights(config), direction)
 
     learner = next_learner_state(_previous(job, k), k, the_plan, model, record, evaluation,
-                                 adjust, config.capture.angle_rad, chooser)
+                                 adjust, config.capture.angle_rad, chooser,
+                                 model_json["estimator_length_m"])
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
     rows = training_rows(record, k, config.model.trial_smoothing, config.model.after_plan_s,

@@ -158,6 +158,25 @@ def test_only_the_motion_before_a_workspace_hit_says_which_way_energy_was_off(hi
     assert energy_direction(trace, evaluation("workspace_hit", 1.0), CAPTURE_ANGLE) == direction
 
 
+@pytest.mark.parametrize("theta_dot, direction", [(3.0, -1.0), (1.8, 1.0)])
+def test_a_lost_catch_is_judged_by_the_energy_the_pendulum_arrived_with(theta_dot, direction):
+    """The balance controller takes over at 0.4 rad short of upright and the hand hits its
+    limit without the pendulum going over the top: arriving at 3 rad/s (more than the
+    2.31 rad/s that brings a 0.29 m pendulum to rest upright) was too much energy, at
+    1.8 rad/s too little. Without the pendulum's length the trial counts as short of energy."""
+    trace = record(-0.4)
+    trace.switch_frame = 30
+    trace.true_states[30, :2] = (-0.4, theta_dot)
+    trace.at_limit[40:] = True
+    lost = evaluation("workspace_hit", 0.96)
+    assert np.sqrt(2 * 9.81 / 0.29 * (1 - np.cos(0.4))) == pytest.approx(2.31, abs=0.01)
+    assert energy_direction(trace, lost, CAPTURE_ANGLE, pendulum_length=0.29) == direction
+    assert energy_direction(trace, lost, CAPTURE_ANGLE) == 1.0
+    # a takeover after the hand first hit its limit is of an uncontrolled fall: not judged
+    trace.at_limit[20:] = True
+    assert energy_direction(trace, lost, CAPTURE_ANGLE, pendulum_length=0.29) == 1.0
+
+
 def test_balanced_seconds_counts_the_hold_after_the_switch():
     n = 120
     trace = record(-1.0, n)

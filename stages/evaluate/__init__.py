@@ -4,7 +4,8 @@ Success is the pendulum staying near upright for several seconds with the hand i
 workspace. When model-based learning stops making progress (the highest point stops rising,
 the model parameters stop changing as in the paper's Table 1, or the plan stops changing as in
 its nonparametric runs), direct task-level learning searches a task parameter by binary
-search, its direction set by undershoot vs overshoot: the shift of the desired angle at the
+search, its direction set by undershoot vs overshoot (for a lost catch, by the energy the
+pendulum arrived with: `energy_direction`): the shift of the desired angle at the
 planned transition (from 0.5 rad with an initial step of 0.2 rad), the shift of the desired
 angular velocity there, or the velocity scaling c of the demonstration (from c = 0.3); or,
 with `auto`, the one of them that best explains the observed deviation from the plan
@@ -21,6 +22,7 @@ import numpy as np
 from pipeline.task import Eq6Weights, height_fraction, wrap_angle
 from pipeline.vocabulary import (
     FRAME_DT,
+    GRAVITY,
     SLOWEST_C,
     Evaluation,
     LearnerState,
@@ -145,19 +147,39 @@ def evaluate_trial(record: TrialRecord, plan: Plan, settings: EvaluationSettings
     )
 
 
-def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle: float) -> float:
+def excess_energy_at_switch(record: TrialRecord, pendulum_length: float) -> float:
+    """The pendulum's energy per unit inertia at the balance controller's takeover above what
+    brings it to rest upright, (theta_dot^2 / 2 - g/l (1 - cos theta)) for the idealised
+    pendulum of length `pendulum_length` (§3, the estimator's). > 0: it would pass upright."""
+    theta, theta_dot = record.true_states[record.switch_frame, :2]
+    upright = (1.0 - np.cos(wrap_angle(float(theta)))) * GRAVITY / pendulum_length
+    return 0.5 * float(theta_dot) ** 2 - upright
+
+
+def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle: float,
+                     pendulum_length: float | None = None) -> float:
     """+1 if the trial had too little energy (undershoot), -1 if too much (overshoot).
 
     Only the motion before the hand first touched its workspace limit counts: after that the
     pendulum falls uncontrolled, and whether the fall goes over the top depends on differences
     far below anything the learner sets (measured: two plans 1e-11 apart, the same until 0.06 s
-    after the hit, 1 rad apart 2 s later, one of them over the top).
+    after the hit, 1 rad apart 2 s later, one of them over the top). When the balance
+    controller took over and lost the pendulum without it going over the top, and
+    `pendulum_length` is given, the energy at the takeover says which way
+    (`excess_energy_at_switch`): a catch of a pendulum arriving too fast runs the hand into the
+    limit as surely as one arriving too slow, and counting it as short of energy sent the search
+    the wrong way (drawn plants, robustness study).
     """
     if evaluation.outcome == "overshoot":
         return -1.0
     hits = np.flatnonzero(record.at_limit)
     controlled = replace(record, true_states=record.true_states[: hits[0] if hits.size else None])
-    return -1.0 if went_over_the_top(controlled, capture_angle) else 1.0
+    if went_over_the_top(controlled, capture_angle):
+        return -1.0
+    took_over = 0 <= record.switch_frame < (hits[0] if hits.size else record.t.size)
+    if pendulum_length is not None and took_over and not evaluation.success:
+        return -1.0 if excess_energy_at_switch(record, pendulum_length) > 0 else 1.0
+    return 1.0
 
 
 def plan_change(plan: Plan, previous_accel: list[float] | None) -> float | None:
@@ -205,6 +227,7 @@ def next_learner_state(
     adjust: AdjustSettings,
     capture_angle: float,
     chooser: Chooser | None = None,
+    pendulum_length: float | None = None,
 ) -> LearnerState:
     """What the next trial starts from: history, and the next value of the binary search (§6.3).
 
@@ -232,7 +255,7 @@ def next_learner_state(
         entry["stalled"] = bool(entry["stall_reasons"])
     if adjust.strategy == "none" or plan.kind != "planned":
         return replace(state, history=history)
-    direction = energy_direction(record, evaluation, capture_angle)
+    direction = energy_direction(record, evaluation, capture_angle, pendulum_length)
     if not state.adjusting:
         if not entry["stalled"]:
             return replace(state, history=history)

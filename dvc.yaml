@@ -92,6 +92,8 @@ stages:
         - model.lwr.search.rule
         - balance.q
         - balance.r
+        - balance.servo_model
+        - robot.estimator  # its length calibrated on the trials
         - trials.max
       outs:
         - outputs/trials/${key}/model.json
@@ -175,6 +177,9 @@ stages:
         - model.trial_smoothing
         - model.after_plan_s
         - model.hand_from
+        - model.auto_residual_ratio  # hand_from = auto decides on trial 1
+        - model.angle_at
+        - model.window_frames
         - trials.max
       outs:
         - outputs/trials/${key}/evaluation.json

@@ -31,7 +31,8 @@ robot:
     predict_forward: true
   estimator:
     length_m: 0.29
-    calibrate_length: false
+    calibrate_length: true
+    calibrate_tolerance: 0.05
     accel_noise: 4.0
     angular_accel_noise: 4.0
     hand_from: encoders
@@ -60,7 +61,8 @@ model:
   window_frames: 6
   trial_smoothing: 1.0e-06
   after_plan_s: 0.0
-  hand_from: commands
+  hand_from: auto
+  auto_residual_ratio: 2.0
   lwr:
     inputs:
     - theta
@@ -135,7 +137,7 @@ balance:
   - 125.0
   - 50.0
   r: 1.5
-  servo_model: false
+  servo_model: true
 smoothing:
   swing: 1.0e-05
   balance: 0.001

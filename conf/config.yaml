@@ -27,15 +27,14 @@ balance:
   q: [1200.0, 25.0, 125.0, 50.0]
   r: 1.5
   # Design Eq. 5 for the robot's servo as the trials so far show it (`stages.fit.fit_servo`:
-  # commanded to realised hand acceleration, an ARX model in the controller's state). Off by
-  # default, as in the paper: on 50 drawn plants (conf/robustness.yaml) it and
-  # robot.estimator.calibrate_length take the learner from 12 to 39 successes (43 with
-  # model.hand_from=encoders), but on the default robot the one-pump nonparametric runs lose
-  # their trial-3 catch (seeds 3, 6, 9 ran the balancing hand into its workspace limit: the
-  # demonstrated hand-over needs all of the workspace, the catch reached 0.49 m of 0.5 without
-  # the options, 0.50 with them; README, Robustness). On the cart-pole with a 30 ms motor lag
-  # it alone turns 0/10 into trial 2 on seeds 0-9.
-  servo_model: false
+  # commanded to realised hand acceleration, an ARX model in the controller's state; with
+  # a[k] = u[k] the gain is Eq. 5's). Beyond the paper, on by default: the Eq. 4 weights stay
+  # the paper's, the LQR then also knows the servo's lag. On 50 drawn plants
+  # (conf/robustness.yaml) it, robot.estimator.calibrate_length and model.hand_from=auto take
+  # the learner from 14 to 47 successes; on the paper's robot the experiments keep their
+  # trials to success (README, Robustness). On the cart-pole with a 30 ms motor lag it alone
+  # turns 0/10 into trial 2 on seeds 0-9. false: Eq. 5 for a hand that does what it is told.
+  servo_model: true
 
 smoothing:
   # Smoothing-spline penalties (scipy make_smoothing_spline `lam`, same for theta and x) used to

@@ -21,14 +21,17 @@ ranges:
 # Learner configurations by name: Hydra overrides of conf/config.yaml (tracking off, trials.max
 # set by `trials`). The first one's demonstration, knots and evaluation are also the baseline's.
 learners:
-  default: []  # parametric model, one-pump demonstration, delta_theta adjustment
-  # the same, with the balance controller designed for the servo the trials show and the
-  # estimator's pendulum length calibrated on them (off by default: conf/config.yaml, balance)
-  calibrated: ["balance.servo_model=true", "robot.estimator.calibrate_length=true"]
-  # and Eq. 1 fitted on the hand's own (encoder) accelerations, the plan driving the hand
-  # through the servo identified on the trials (model.hand_from; conf/model)
-  through_servo: ["balance.servo_model=true", "robot.estimator.calibrate_length=true",
-                  "model.hand_from=encoders"]
+  # parametric model, one-pump demonstration, delta_theta adjustment; the balance controller
+  # designed for the servo the trials show, the estimator's length calibrated on them where
+  # they contradict the designer's, Eq. 1's u chosen on trial 1 (model.hand_from=auto)
+  default: []
+  # the paper's own choices: Eq. 5 for a hand that does what it is told, the designer's
+  # estimator pendulum throughout, Eq. 1 on the commands
+  paper: ["balance.servo_model=false", "robot.estimator.calibrate_length=false",
+          "model.hand_from=commands"]
+  # Eq. 1 on the hand's own (encoder) accelerations always, the plan driving the hand
+  # through the servo identified on the trials
+  through_servo: ["model.hand_from=encoders"]
 # The model-free baseline: the cross-entropy method on the planner's spline knots (the same
 # knot spacing over the demonstration's swing-up), from the demonstration's knots, every
 # candidate scored by a real trial's Eq. 6 cost. The first generation holds the demonstration's

@@ -104,7 +104,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
             records.append(record)
             rows = np.vstack([rows, training_rows(record, k, config.model.trial_smoothing,
                                                   config.model.after_plan_s,
-                                                  config.model.hand_from)])
+                                                  _row_hand(config))])
             candidate = Plan(kind="cem", accel=accel, states=target.states, target=target,
                              knots=knots, cost=float("nan"), iterations=0,
                              reaches_capture=False)
@@ -118,3 +118,9 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
         if len(costs) == settings.population:
             mean, std = next_distribution(candidates, np.array(costs), std, settings)
     return {"trials_to_success": None, "trials": trials}
+
+
+def _row_hand(config: Config) -> str:
+    """The u of the baseline's rows (they only calibrate the estimator's length: no task
+    model, so auto has nothing to choose for and keeps the paper's commands)."""
+    return "encoders" if config.model.hand_from == "encoders" else "commands"

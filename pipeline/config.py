@@ -133,13 +133,17 @@ class VisionConfig:
 @dataclass
 class EstimatorConfig:
     length_m: float | None = 0.29  # null: the model's pendulum, I / (m l_c)
-    calibrate_length: bool = False  # from trial 2 on, g dt / a2 of Eq. 1 fitted to the trials
+    calibrate_length: bool = True  # from trial 2 on, g dt / a2 of Eq. 1 fitted to the trials
+    calibrate_tolerance: float = 0.05  # ... where it is this far (relative) from length_m
     accel_noise: float = 4.0
     angular_accel_noise: float = 4.0
     hand_from: str = "encoders"
 
     def __post_init__(self) -> None:
         _one_of("robot.estimator.hand_from", self.hand_from, ("encoders", "commands"))
+        if not 0.0 <= self.calibrate_tolerance < 1.0:
+            raise InputError(f"config robot.estimator.calibrate_tolerance = "
+                             f"{self.calibrate_tolerance!r}: expected a fraction in [0, 1)")
 
 
 @dataclass
@@ -292,14 +296,19 @@ class ModelConfig:
     window_frames: int = 6  # Eq. 1 (parametric)
     trial_smoothing: float = 1.0e-6  # smoothing-spline penalty for the robot trials' states
     after_plan_s: float = 0.0  # free swing after the plan kept as training data
-    hand_from: str = "commands"  # the model's u: commanded, or the encoders' (through a servo)
+    hand_from: str = "auto"  # the model's u: commanded, the encoders' (through a servo), auto
+    auto_residual_ratio: float = 2.0  # hand_from = auto: encoders beyond this residual ratio
     lwr: LwrConfig = field(default_factory=LwrConfig)  # nonparametric
 
     def __post_init__(self) -> None:
         _at_least("model.window_frames", self.window_frames, 1)
         _one_of("model.kind", self.kind, ("parametric", "nonparametric"))
         _one_of("model.angle_at", self.angle_at, ("mid_frame", "frame_start"))
-        _one_of("model.hand_from", self.hand_from, ("commands", "encoders"))
+        _one_of("model.hand_from", self.hand_from, ("commands", "encoders", "auto"))
+        if not self.auto_residual_ratio >= 1.0:
+            raise InputError(f"config model.auto_residual_ratio = {self.auto_residual_ratio!r}: "
+                             "expected a number >= 1 (the residual ratio beyond which the "
+                             "encoders explain Eq. 1 better)")
         _positive("model.trial_smoothing", self.trial_smoothing)
         _non_negative("model.after_plan_s", self.after_plan_s)
 
@@ -440,7 +449,7 @@ class CaptureConfig:
 class BalanceConfig:
     q: list[float] = field(default_factory=lambda: [1200.0, 25.0, 125.0, 50.0])
     r: float = 1.5
-    servo_model: bool = False  # design Eq. 5 for the servo identified on the trials so far
+    servo_model: bool = True  # design Eq. 5 for the servo identified on the trials so far
 
     def __post_init__(self) -> None:
         if len(self.q) != 4:

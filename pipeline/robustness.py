@@ -6,14 +6,15 @@ configuration's robot (conf/robustness.yaml: pendulum length, tip mass, dry fric
 lag, vision delay and noise), deterministically from the study's seed, and on each plant
 
 - every learner configuration (`learners`: Hydra overrides of conf/config.yaml; by default
-  the default configuration: parametric model, one-pump demonstration, Δθ adjustment) runs
+  the default configuration, the paper's own choices, and Eq. 1 on the encoders always) runs
   its trial loop (§6) with `trials` real trials;
 - the model-free baseline, the cross-entropy method on the planner's spline knots
   (`pipeline.cem`), gets the same budget, and a larger one (`large`) on the first plants.
 
 The balancing demonstration (§5, "recorded with the robot's pendulum") is recorded with each
 drawn pendulum's effective length; everything the robot's designer set a priori (the
-estimator's idealised pendulum, §3; the capture region and the balance weights, §5) stays.
+estimator's idealised pendulum, §3, which the default calibrates only where the trials
+contradict it; the capture region and the balance weights, §5) stays.
 Writes `robustness.json` (the study's config, every plant's drawn parameters and each method's
 trials) and `robustness.md` with `robustness.png` into `--out` (default outputs/robustness),
 built in a staging folder and moved into place whole. OVERRIDEs are Hydra overrides of

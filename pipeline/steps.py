@@ -162,7 +162,8 @@ def ingest(config: Config, job: Path, swing_path: Path, balance_path: Path) -> N
     io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
                  states=balancing.states, accel=balancing.accel)
     start = trial_dir(job, 0)
-    io.write_npz(start / "database.npz", rows=np.empty((0, len(ROW_COLUMNS))))
+    write_database(start / "database.npz", np.empty((0, len(ROW_COLUMNS))),
+                   config.model.hand_from)
     io.write_json(start / "learner.json", LearnerState())
 
 
@@ -191,12 +192,13 @@ def fit(config: Config, job: Path, k: int) -> None:
         return _skip(out)
     from stages.fit import fit_servo, fit_task_model, plannable_servo
 
-    rows = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+    database = io.read_npz(trial_dir(job, k - 1) / "database.npz")
+    rows = database["rows"]
     model = fit_task_model(config.model.kind, rows, config.model.angle_at,
                            config.model.window_frames, local_model_settings(config))
     # the earlier trials' records only where the servo model is used (balance.servo_model,
     # model.hand_from)
-    through_servo = config.model.hand_from == "encoders"
+    through_servo = str(database["hand_from"]) == "encoders"
     records = ([io.load_record(trial_dir(job, j) / "record.npz") for j in range(1, k)]
                if config.balance.servo_model or through_servo else [])
     servo = fit_servo(records) if records else None  # one fit for both of its uses
@@ -209,7 +211,9 @@ def fit(config: Config, job: Path, k: int) -> None:
 def estimator_length(config: Config, rows) -> float:
     """The estimator's idealised pendulum length (§3): the designer's `robot.estimator.length_m`
     (or the model's own where that is null), or with `robot.estimator.calibrate_length`,
-    calibrated on the robot's trials so far: g dt / a2 of Eq. 1 fitted to them.
+    calibrated on the robot's trials so far: g dt / a2 of Eq. 1 fitted to them, where that is
+    more than `robot.estimator.calibrate_tolerance` (relative) from the designer's and less
+    than twice or half of it.
 
     Eq. 1 is the idealised pendulum (a2 = g dt / l), so the trials measure its length whichever
     task model the planner uses. Measured on drawn plants: the designer's 0.29 m on a 0.34 m
@@ -224,7 +228,8 @@ def estimator_length(config: Config, rows) -> float:
         return designed
     alpha2 = fit_parametric(rows, config.model.angle_at, config.model.window_frames).alpha2
     length = FRAME_DT * GRAVITY / alpha2 if alpha2 > 0 else designed
-    return length if 0.5 * designed < length < 2 * designed else designed
+    contradicted = abs(length / designed - 1.0) > config.robot.estimator.calibrate_tolerance
+    return length if contradicted and 0.5 * designed < length < 2 * designed else designed
 
 
 def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None):
@@ -374,11 +379,12 @@ def evaluation_settings(config: Config):
 def evaluate(config: Config, job: Path, k: int) -> None:
     """Stage `evaluate` on files: verdict, next learner state, training database."""
     folder = trial_dir(job, k)
-    previous_db = io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"]
+    previous = io.read_npz(trial_dir(job, k - 1) / "database.npz")
+    previous_db, hand = previous["rows"], str(previous["hand_from"])
     if not trial_needed(config, job, k):
         _skip(folder / "evaluation.json")
         io.write_json(folder / "learner.json", _previous(job, k))
-        io.write_npz(folder / "database.npz", rows=previous_db)
+        write_database(folder / "database.npz", previous_db, hand, previous["hand_residuals"])
         return
     from stages.evaluate import ParameterChoice, evaluate_trial, next_learner_state
     from stages.fit import training_rows
@@ -404,9 +410,24 @@ def evaluate(config: Config, job: Path, k: int) -> None:
                                  model_json["estimator_length_m"])
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
-    rows = training_rows(record, k, config.model.trial_smoothing, config.model.after_plan_s,
-                         config.model.hand_from)
-    io.write_npz(folder / "database.npz", rows=np.vstack([previous_db, rows]))
+    m = config.model
+    residuals = previous["hand_residuals"]
+    if hand == "auto":  # decided on the first trial the robot ran
+        from stages.fit import hand_source
+
+        hand, measured = hand_source(record, m.trial_smoothing, m.after_plan_s, m.angle_at,
+                                     m.window_frames, m.auto_residual_ratio)
+        residuals = [measured["commands"], measured["encoders"]]
+    rows = training_rows(record, k, m.trial_smoothing, m.after_plan_s, hand)
+    write_database(folder / "database.npz", np.vstack([previous_db, rows]), hand, residuals)
+
+
+def write_database(path: Path, rows: np.ndarray, hand_from: str,
+                   hand_residuals=(np.nan, np.nan)) -> None:
+    """The training database: the rows, what their u is (`model.hand_from`; auto until the
+    first trial decides) and the Eq. 1 residuals (commands, encoders) auto decided on."""
+    io.write_npz(path, rows=rows, hand_from=hand_from, hand_residuals=np.asarray(hand_residuals,
+                                                                               dtype=float))
 
 
 def adjust_settings(config: Config):

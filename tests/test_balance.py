@@ -107,25 +107,33 @@ def test_a_servo_that_does_what_it_is_told_leaves_the_eq5_gain_as_it_is():
 
 @pytest.fixture(scope="module")
 def calibrated_job(tmp_path_factory):
-    """The default job, seed 0, with the servo-aware balance design and the calibrated
-    estimator length switched on (conf/robustness.yaml's `calibrated` learner)."""
+    """The default job, seed 0, with the estimator's length calibrated whatever it comes out
+    (no tolerance)."""
     from pipeline.config import compose
     from pipeline.steps import run_trials
 
-    config = compose(["seed=0", "tracking=off", "balance.servo_model=true",
-                      "robot.estimator.calibrate_length=true"])
+    config = compose(["seed=0", "tracking=off", "robot.estimator.calibrate_tolerance=0"])
     folder = tmp_path_factory.mktemp("calibrated")
     return folder, run_trials(config, folder)
 
 
-def test_by_default_the_balance_design_and_the_estimator_are_the_papers(job, config):
-    """Off by default (§3, §5): Eq. 5 on Eq. 3's state only, the designer's pendulum length."""
+def test_on_the_papers_robot_the_defaults_keep_the_papers_model_and_length(job, config):
+    """The servo-aware design is on (7 gain entries from trial 2), but on the paper's robot
+    the trials put the pendulum's length within the tolerance of the designer's 0.29 m, which
+    stays, and Eq. 1 on the commands explains trial 1 about as well as on the encoders, so
+    model.hand_from=auto keeps the paper's commands; trial 2 succeeds as in the paper."""
     from pipeline import io
 
-    folder, _ = job
+    folder, summary = job
     model = io.read_json(folder / "trials" / "2" / "model.json")
-    assert io.load_balance(folder / "trials" / "2" / "model.json").gain.shape == (4,)
+    assert io.load_balance(folder / "trials" / "2" / "model.json").gain.shape == (7,)
     assert model["estimator_length_m"] == config.robot.estimator.length_m
+    database = io.read_npz(folder / "trials" / "1" / "database.npz")
+    assert str(database["hand_from"]) == "commands"
+    on_commands, on_encoders = database["hand_residuals"]
+    assert on_commands < config.model.auto_residual_ratio * on_encoders
+    assert io.load_model(folder / "trials" / "2" / "model.json").servo is None
+    assert summary["trials_to_success"] == 2
 
 
 def test_the_servo_seen_in_a_trial_predicts_the_hand_and_changes_the_gain(calibrated_job):
@@ -148,7 +156,8 @@ def test_the_servo_seen_in_a_trial_predicts_the_hand_and_changes_the_gain(calibr
 
 
 def test_the_estimator_is_calibrated_on_the_trials(calibrated_job, config):
-    """Trial 2's estimator pendulum: g dt / a2 of Eq. 1 on trial 1, near the robot's own."""
+    """Trial 2's estimator pendulum: g dt / a2 of Eq. 1 on trial 1, near the robot's own
+    (without the tolerance that keeps the designer's on this robot)."""
     from pipeline import io
 
     folder, _ = calibrated_job
@@ -160,29 +169,33 @@ def test_the_estimator_is_calibrated_on_the_trials(calibrated_job, config):
 
 @pytest.fixture(scope="module")
 def through_servo_job(tmp_path_factory):
-    """Seed 1 on the default robot with 0.035 s of servo lag, the calibrated options and
-    Eq. 1 on the hand's own accelerations (conf/robustness.yaml's `through_servo` learner)."""
+    """Seed 1 on the default robot with 0.035 s of servo lag, the default configuration."""
     from pipeline.config import compose
     from pipeline.steps import run_trials
 
-    config = compose(["seed=1", "tracking=off", "balance.servo_model=true",
-                      "robot.estimator.calibrate_length=true", "model.hand_from=encoders",
-                      "robot.servo.lag_s=0.035"])
+    config = compose(["seed=1", "tracking=off", "robot.servo.lag_s=0.035"])
     folder = tmp_path_factory.mktemp("through_servo")
     return folder, run_trials(config, folder)
 
 
-def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_servo_job):
-    """model.hand_from = encoders: the database holds the hand's own accelerations, trial 2's
-    model the servo identified on trial 1 (unit gain), and its plan succeeds (measured, seeds
-    0-9 at this lag: 3 2 2 3 2 4 – 3 4 –; with the commanded accelerations 6 5 6 6 5 6 6 5 5 6)."""
+def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_servo_job,
+                                                                         config):
+    """model.hand_from = auto on a lagging hand: Eq. 1 on the commands leaves several times
+    the residual it leaves on the encoders, so the database holds the hand's own
+    accelerations, trial 2's model the servo identified on trial 1 (unit gain), and its plan
+    succeeds (measured, seeds 0-9 at this lag with model.hand_from=encoders: 3 2 2 3 2 4 – 3 4
+    –; with the commanded accelerations 6 5 6 6 5 6 6 5 5 6)."""
     from pipeline import io
     from stages.fit import U_K
 
     folder, summary = through_servo_job
     record = io.load_record(folder / "trials" / "1" / "record.npz")
-    rows = io.read_npz(folder / "trials" / "1" / "database.npz")["rows"]
+    database = io.read_npz(folder / "trials" / "1" / "database.npz")
+    rows = database["rows"]
     frames = rows[:, 1].astype(int)
+    assert str(database["hand_from"]) == "encoders"
+    on_commands, on_encoders = database["hand_residuals"]
+    assert on_commands > config.model.auto_residual_ratio * on_encoders
     np.testing.assert_array_equal(rows[:, U_K], record.hand_accel[frames])
     assert not np.allclose(rows[:, U_K], record.commanded[frames], atol=0.5)
     p1, p2, b0, b1 = io.load_model(folder / "trials" / "2" / "model.json").servo

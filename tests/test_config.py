@@ -73,6 +73,8 @@ def _message(overrides: list[str]) -> str:
     ("model.trial_smoothing=0", "model.trial_smoothing"),
     ("model.after_plan_s=-1", "model.after_plan_s"),
     ("model.hand_from=guess", "model.hand_from"),
+    ("model.auto_residual_ratio=0.5", "model.auto_residual_ratio"),
+    ("robot.estimator.calibrate_tolerance=1.5", "robot.estimator.calibrate_tolerance"),
     ("planner.step_weight=-1", "planner.step_weight"),
     ("robot.servo.force_limit_n=0", "robot.servo.force_limit_n"),
     ("robot.pendulum.air_density_kg_m3=-1", "robot.pendulum.air_density_kg_m3"),

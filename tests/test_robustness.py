@@ -98,7 +98,7 @@ def test_cli_writes_its_files(tmp_path, capsys):
     """Two plants, two trials: robustness.json (plants, parameters, methods), .md, .png."""
     out = tmp_path / "robustness"
     main(["plants=2", "trials=2", "n_jobs=1", "large.plants=1", "large.trials=3",
-          "large.population=2", "large.elites=1", "~learners.calibrated",
+          "large.population=2", "large.elites=1", "~learners.paper",
           "~learners.through_servo", "--out", str(out)])
     assert sorted(p.name for p in out.iterdir()) == ["robustness.json", "robustness.md",
                                                      "robustness.png"]

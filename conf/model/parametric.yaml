@@ -18,11 +18,16 @@ window_frames: 6
 trial_smoothing: 1.0e-6
 # Seconds of the free swing after the plan (no balance controller) also kept as training data.
 after_plan_s: 0.0
-# The model's u (beyond the paper: encoders): the commanded hand acceleration, as in the paper
-# (the model absorbs the servo's tracking errors), or the hand's own acceleration from its joint
-# sensors, the plan then driving the hand through the servo identified on the trials
-# (`stages.fit.fit_servo`, `stages.plan.hand_motion`). Off by default: with the calibrated
-# options it takes 50 drawn plants from 39 to 43 successes, but on the paper's robot the
-# accurate plans arrive with the demonstrated transition's speed, which the catch does not
-# absorb (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 - instead of 2 on every seed; README).
-hand_from: commands
+# The model's u: commands, the commanded hand acceleration, as in the paper (the model absorbs
+# the servo's tracking errors); encoders, the hand's own acceleration from its joint sensors,
+# the plan then driving the hand through the servo identified on the trials
+# (`stages.fit.fit_servo`, `stages.plan.hand_motion`); auto (beyond the paper, the default),
+# chosen on the first trial: the commands unless Eq. 1 fitted with them leaves more than
+# auto_residual_ratio times the residual it leaves fitted with the encoders'
+# (`stages.fit.hand_source`). Measured on trial 1: 0.89-1.36 on the paper's robot (seeds 0-9),
+# 3.1-8.7 on drawn plants whose servo lag (0.037-0.040 s) left Eq. 1 on the commands
+# undershooting every plan. Encoders throughout make the paper's robot worse: its accurate
+# plans arrive with the demonstrated transition's speed, which the catch does not absorb
+# (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 4 instead of 2 on every seed; README).
+hand_from: auto
+auto_residual_ratio: 2.0

@@ -38,10 +38,15 @@ estimator:
   # robot's pendulum length elsewhere (balancing data, rescaling a demonstration to it); null:
   # the model's own, I / (m l_c) about the hinge.
   length_m: 0.29
-  # Beyond the paper: from trial 2 on, calibrate the filter's length on the robot's trials
-  # (g dt / a2 of Eq. 1 fitted to them, whichever model the planner uses;
-  # `pipeline.steps.estimator_length`). See balance.servo_model for why it is off by default.
-  calibrate_length: false
+  # Beyond the paper, on by default: from trial 2 on, calibrate the filter's length on the
+  # robot's trials (g dt / a2 of Eq. 1 fitted to them, whichever model the planner uses;
+  # `pipeline.steps.estimator_length`), where that is more than calibrate_tolerance from
+  # length_m: the designer's length stays unless the trials contradict it beyond the fit's own
+  # scatter (0.2855-0.290 m over seeds 0-9 on this robot, whose effective length is 0.290 m;
+  # calibrating to it there moved the marginal catch of the one-pump nonparametric runs into
+  # the workspace limit on seeds 3, 6 and 9). README, Robustness.
+  calibrate_length: true
+  calibrate_tolerance: 0.05
   accel_noise: 4.0  # std of unmodelled hand acceleration [m/s^2]
   angular_accel_noise: 4.0  # std of unmodelled angular acceleration [rad/s^2]
   # The hand motion the filter's model is driven by. encoders: the accelerations the hand

@@ -76,6 +76,37 @@ def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
     ])
 
 
+HAND_SOURCES = ("commands", "encoders")  # what a training row's u can be
+
+
+def eq1_residual(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> float:
+    """RMS residual (rad/s) of Eq. 1's regression on `window`-frame sums: what it leaves
+    unexplained in the rows (`fit_parametric`'s fit)."""
+    features, targets = eq1_regression_data(rows, angle_at, window)
+    if len(targets) < 2:
+        return float("nan")
+    coefficients = linear_coefficients(features, targets)
+    return float(np.sqrt(np.mean((features @ coefficients - targets) ** 2)))
+
+
+def hand_source(record: TrialRecord, lam: float | None, after_plan_s: float, angle_at: str,
+                window: int, ratio: float) -> tuple[str, dict[str, float]]:
+    """Beyond the paper (model.hand_from = auto): what the task model's u is, chosen on the
+    first trial. The paper's commanded acceleration unless Eq. 1 fitted with it leaves more
+    than `ratio` times the residual it leaves fitted with the hand's own (encoder)
+    acceleration, i.e. unless the servo's lag is more than the model can absorb; then the
+    encoders', the plan driving the hand through the identified servo (`fit_servo`). Returns
+    the choice and both residuals (rad/s).
+
+    Measured on trial 1: 0.89-1.36 times on the paper's robot (seeds 0-9), 3.1-8.7 on the
+    drawn plants whose servo lag (0.037-0.040 s) kept Eq. 1 on the commands undershooting.
+    """
+    residuals = {source: eq1_residual(training_rows(record, 1, lam, after_plan_s, source),
+                                      angle_at, window) for source in HAND_SOURCES}
+    lagging = residuals["commands"] > ratio * residuals["encoders"]
+    return ("encoders" if lagging else "commands"), residuals
+
+
 def _smoothed_states(record: TrialRecord, lam: float | None) -> np.ndarray:
     """The trial's states at frame times, estimated offline from its vision measurements."""
     states, _ = smooth(record.measured_t, record.measured[:, 0], record.measured[:, 1],
@@ -134,11 +165,19 @@ def linear_coefficients(features: np.ndarray, targets: np.ndarray) -> np.ndarray
     return LinearRegression(fit_intercept=False).fit(features, targets).coef_.astype(float)
 
 
-def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> TaskModel:
-    """Eq. 1 by linear regression (no intercept) on `window`-frame sums (see `window_sums`)."""
+def eq1_regression_data(rows: np.ndarray, angle_at: str, window: int
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 1's regressors and targets on `window`-frame sums, one-frame ones where the rows
+    hold too few whole windows."""
     features, targets = window_sums(rows, angle_at, window)
     if len(targets) < 2:
         features, targets = window_sums(rows, angle_at, 1)
+    return features, targets
+
+
+def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> TaskModel:
+    """Eq. 1 by linear regression (no intercept) on `window`-frame sums (see `window_sums`)."""
+    features, targets = eq1_regression_data(rows, angle_at, window)
     alpha1, alpha2 = (float(v) for v in linear_coefficients(features, targets))
     return TaskModel(kind="parametric", alpha1=alpha1, alpha2=alpha2, n_frames=int(len(rows)),
                      angle_at=angle_at)

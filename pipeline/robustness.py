@@ -253,6 +253,10 @@ def _label(method: str, budget: int) -> str:
     return f"CEM, no model ({budget} trials)" if method in (CEM, LARGE) else f"learner: {method}"
 
 
+# Issue 7's target for the default configuration: this share of the plants within the budget.
+TARGET_RATE = 0.95
+
+
 def figure(results: dict, path: Path) -> None:
     """Success rate against trials (all methods) and the trials-to-success histogram."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -270,6 +274,8 @@ def figure(results: dict, path: Path) -> None:
                      label=f"{_label(m, results['budgets'][m])}, {len(values)} plants")
     ax_rate.set_xscale("log")
     ax_rate.axvline(budget, color="0.6", linewidth=0.8, linestyle=":")
+    ax_rate.hlines(TARGET_RATE, 1, budget, color="0.3", linewidth=0.8, linestyle="--",
+                   label=f"target: {TARGET_RATE:.0%} within {budget} trials")
     ax_rate.set_xlabel("trial (log scale; dotted: the learner's budget)")
     ax_rate.set_ylabel("fraction of plants succeeded by this trial")
     ax_rate.set_ylim(-0.02, 1.02)

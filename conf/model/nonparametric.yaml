@@ -24,7 +24,7 @@ window_frames: 6
 # chosen on the first trial: the commands unless Eq. 1 fitted with them leaves more than
 # auto_residual_ratio times the residual it leaves fitted with the encoders'
 # (`stages.fit.hand_source`). Measured on trial 1: 0.89-1.36 on the paper's robot (seeds 0-9),
-# 3.1-8.7 on drawn plants whose servo lag (0.037-0.040 s) left Eq. 1 on the commands
+# 3.1-8.7 on drawn plants whose servo lag (0.038-0.040 s) left Eq. 1 on the commands
 # undershooting every plan. Encoders throughout make the paper's robot worse: its accurate
 # plans arrive with the demonstrated transition's speed, which the catch does not absorb
 # (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 4 instead of 2 on every seed; README).

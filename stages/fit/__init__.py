@@ -99,7 +99,7 @@ def hand_source(record: TrialRecord, lam: float | None, after_plan_s: float, ang
     the choice and both residuals (rad/s).
 
     Measured on trial 1: 0.89-1.36 times on the paper's robot (seeds 0-9), 3.1-8.7 on the
-    drawn plants whose servo lag (0.037-0.040 s) kept Eq. 1 on the commands undershooting.
+    drawn plants whose servo lag (0.038-0.040 s) kept Eq. 1 on the commands undershooting.
     """
     residuals = {source: eq1_residual(training_rows(record, 1, lam, after_plan_s, source),
                                       angle_at, window) for source in HAND_SOURCES}

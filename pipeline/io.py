@@ -200,6 +200,11 @@ def load_model(path: Path) -> TaskModel:
     return TaskModel(**d)
 
 
+def load_estimator_length(path: Path) -> float:
+    """Read the estimator's pendulum length (m) the fit stage chose from the model JSON."""
+    return float(read_json(path)["estimator_length_m"])
+
+
 def load_balance(path: Path) -> BalancePolicy:
     """Read the balance policy from the model JSON."""
     d = read_json(path)["balance"]

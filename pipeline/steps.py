@@ -12,7 +12,7 @@ One code path serves the in-process trial loop (`pipeline.run`) and the DVC stag
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -342,8 +342,7 @@ def execute(config: Config, job: Path, k: int) -> None:
 
     the_plan = io.load_plan(trial_dir(job, k) / "plan.npz")
     balance = io.load_balance(trial_dir(job, k) / "model.json")
-    robot = calibrated_robot(config, io.read_json(trial_dir(job, k) / "model.json")[
-        "estimator_length_m"])
+    robot = calibrated_robot(config, io.load_estimator_length(trial_dir(job, k) / "model.json"))
     record = run_trial(robot, the_plan.accel, balance, execution_settings(config),
                        rng_for(config, TRIAL_SEED, k))
     io.save_record(out, record)
@@ -392,7 +391,6 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     record = io.load_record(folder / "record.npz")
     the_plan = io.load_plan(folder / "plan.npz")
     model = io.load_model(folder / "model.json")
-    model_json = io.read_json(folder / "model.json")  # the estimator's pendulum length
     evaluation = evaluate_trial(record, the_plan, evaluation_settings(config))
     adjust = adjust_settings(config)
     chooser = None
@@ -407,7 +405,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
 
     learner = next_learner_state(_previous(job, k), k, the_plan, model, record, evaluation,
                                  adjust, config.capture.angle_rad, chooser,
-                                 model_json["estimator_length_m"])
+                                 io.load_estimator_length(folder / "model.json"))
     io.write_json(folder / "evaluation.json", evaluation)
     io.write_json(folder / "learner.json", learner)
     m = config.model
@@ -423,7 +421,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
 
 
 def write_database(path: Path, rows: np.ndarray, hand_from: str,
-                   hand_residuals=(np.nan, np.nan)) -> None:
+                   hand_residuals: Sequence[float] = (np.nan, np.nan)) -> None:
     """The training database: the rows, what their u is (`model.hand_from`; auto until the
     first trial decides) and the Eq. 1 residuals (commands, encoders) auto decided on."""
     io.write_npz(path, rows=rows, hand_from=hand_from, hand_residuals=np.asarray(hand_residuals,

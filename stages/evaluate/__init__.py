@@ -173,10 +173,11 @@ def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle:
     if evaluation.outcome == "overshoot":
         return -1.0
     hits = np.flatnonzero(record.at_limit)
-    controlled = replace(record, true_states=record.true_states[: hits[0] if hits.size else None])
+    first_hit = int(hits[0]) if hits.size else record.t.size
+    controlled = replace(record, true_states=record.true_states[:first_hit])
     if went_over_the_top(controlled, capture_angle):
         return -1.0
-    took_over = 0 <= record.switch_frame < (hits[0] if hits.size else record.t.size)
+    took_over = 0 <= record.switch_frame < first_hit
     if pendulum_length is not None and took_over and not evaluation.success:
         return -1.0 if excess_energy_at_switch(record, pendulum_length) > 0 else 1.0
     return 1.0

@@ -105,6 +105,7 @@ planner:
   workspace_margin_m: 0.05
   workspace_weight: 1000000.0
   braking_fraction: 0.5
+  catch_horizon_s: 3.0
   max_iterations: 200
   support:
     weight: 100.0

@@ -30,9 +30,10 @@ balance:
   # commanded to realised hand acceleration, an ARX model in the controller's state; with
   # a[k] = u[k] the gain is Eq. 5's). Beyond the paper, on by default: the Eq. 4 weights stay
   # the paper's, the LQR then also knows the servo's lag. On 50 drawn plants
-  # (conf/robustness.yaml) it, robot.estimator.calibrate_length and model.hand_from=auto take
-  # the learner from 14 to 47 successes; on the paper's robot the experiments keep their
-  # trials to success (README, Robustness). On the cart-pole with a 30 ms motor lag it alone
+  # (conf/robustness.yaml) it, robot.estimator.calibrate_length, model.hand_from=auto and
+  # planner.catch_horizon_s take the learner from 14 to 48 successes; on the paper's robot
+  # the parametric experiments keep their trials to success but the drag robot's c search
+  # (README, Robustness). On the cart-pole with a 30 ms motor lag it alone
   # turns 0/10 into trial 2 on seeds 0-9. false: Eq. 5 for a hand that does what it is told.
   servo_model: true
 

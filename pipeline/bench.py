@@ -121,7 +121,7 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
         config=config, job=job, demo=inputs.demo,
         target=adjusted_target(inputs.demo, **task_parameters(inputs.learner)),
         model=inputs.model, rows=inputs.rows, last_accel=inputs.last_accel,
-        settings=steps.planner_settings(config),
+        settings=inputs.settings,
     )
 
 
@@ -177,6 +177,9 @@ def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int
         residuals.append(ws * ca.fmax(ca.fabs(stop) - limit, 0))
         previous = state
     residuals.append((frames[:, n - 1] - ca.DM(target[n])) * ca.DM(np.sqrt(reward.transition)))
+    if settings.catch_response:  # the catch of the handed-over hand, as ours
+        reach = ca.mtimes(ca.DM(np.array(settings.catch_response)), frames[2:, n - 1])
+        residuals.append(ws * ca.fmax(ca.fabs(reach) - limit, 0))
     residuals.append(accel * math.sqrt(reward.control))
     objective = ca.sumsqr(ca.vertcat(*residuals))
     variables = ca.vertcat(q, ca.reshape(frames, -1, 1))

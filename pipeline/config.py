@@ -340,6 +340,7 @@ class PlannerConfig:
     workspace_margin_m: float = 0.05
     workspace_weight: float = 1.0e4
     braking_fraction: float = 0.5
+    catch_horizon_s: float = 3.0
     max_iterations: int = 200
     support: SupportConfig = field(default_factory=SupportConfig)
     step_weight: float = 0.0
@@ -355,6 +356,7 @@ class PlannerConfig:
         if not 0 < self.braking_fraction <= 1:
             raise InputError(f"config planner.braking_fraction = {self.braking_fraction!r}: "
                              "expected a value in (0, 1]")
+        _non_negative("planner.catch_horizon_s", self.catch_horizon_s)
         _non_negative("planner.support.weight", self.support.weight)
         _non_negative("planner.step_weight", self.step_weight)
         _positive("planner.support.min_relative", self.support.min_relative)
@@ -657,7 +659,7 @@ def validate(raw: Any, schema: type = Config) -> Any:
         message = str(error).splitlines()[0]
         raise InputError(f"config {key}: {message}") from None
     assert isinstance(config, schema)
-    _finite("", config.as_dict())
+    _finite("", asdict(config))
     return config
 
 

@@ -208,7 +208,9 @@ def load_estimator_length(path: Path) -> float:
 def load_balance(path: Path) -> BalancePolicy:
     """Read the balance policy from the model JSON."""
     d = read_json(path)["balance"]
-    return BalancePolicy(coefficients=np.array(d["coefficients"]), gain=np.array(d["gain"]))
+    servo = d.get("servo")
+    return BalancePolicy(coefficients=np.array(d["coefficients"]), gain=np.array(d["gain"]),
+                         servo=None if servo is None else np.array(servo))
 
 
 def load_evaluation(path: Path) -> Evaluation:

@@ -22,7 +22,9 @@ import numpy as np
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, Config, code_digest
 from pipeline.vocabulary import (
+    FRAME_DT,
     BalanceData,
+    BalancePolicy,
     Demonstration,
     LearnerState,
     Plan,
@@ -220,7 +222,7 @@ def estimator_length(config: Config, rows) -> float:
     pendulum put the estimated velocity at the catch 0.5-1 rad/s low, and the catch ran the
     hand into its workspace limit; Eq. 1 fitted to trial 1 gave 0.334 m.
     """
-    from pipeline.vocabulary import FRAME_DT, GRAVITY
+    from pipeline.vocabulary import GRAVITY
     from stages.fit import fit_parametric
 
     designed = robot_pendulum_length(config)
@@ -267,13 +269,20 @@ def reward_weights(config: Config):
                       transition=np.array(p.transition_weights.as_list()))
 
 
-def planner_settings(config: Config):
-    """The planner's settings from the config, the hand's limits from the robot's model."""
+def planner_settings(config: Config, balance: BalancePolicy | None = None):
+    """The planner's settings from the config, the hand's limits from the robot's model, and
+    with `balance` the hand's motion in its catch (over `planner.catch_horizon_s`)."""
     from stages.execute.world import build_world
     from stages.plan import DataSupport, PlannerSettings
 
     p = config.planner
     robot = build_world(config.robot)
+    catch = ()
+    if balance is not None and p.catch_horizon_s > 0:
+        from stages.fit import catch_hand_response
+
+        frames = round(p.catch_horizon_s / FRAME_DT)
+        catch = tuple(map(tuple, catch_hand_response(balance, frames).tolist()))
     return PlannerSettings(
         knot_spacing_frames=p.knot_spacing_frames, reward=reward_weights(config),
         workspace_m=robot.workspace, workspace_margin_m=p.workspace_margin_m,
@@ -282,7 +291,7 @@ def planner_settings(config: Config):
         max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
         capture_velocity=config.capture.velocity_rad_s,
         support=DataSupport(weight=p.support.weight, min_relative=p.support.min_relative),
-        step_weight=p.step_weight,
+        step_weight=p.step_weight, catch_response=catch,
     )
 
 
@@ -327,10 +336,11 @@ def planning_inputs(config: Config, job: Path, k: int) -> PlanningInputs:
     demo = io.load_demonstration(Path(job) / "ingest" / "demonstration.npz")
     learner = _previous(job, k)
     last = demo.swing_accel if learner.last_plan is None else np.array(learner.last_plan)
+    model_path = trial_dir(job, k) / "model.json"
     return PlanningInputs(
-        demo=demo, learner=learner, model=io.load_model(trial_dir(job, k) / "model.json"),
+        demo=demo, learner=learner, model=io.load_model(model_path),
         rows=io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"], last_accel=last,
-        settings=planner_settings(config))
+        settings=planner_settings(config, io.load_balance(model_path)))
 
 
 def execute(config: Config, job: Path, k: int) -> None:

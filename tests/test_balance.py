@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from pipeline.steps import robot_pendulum_length
-from pipeline.vocabulary import FRAME_DT, GRAVITY
-from stages.fit import balance_gain, balance_system, fit_balance
+from pipeline.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
+from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
 
@@ -105,6 +105,24 @@ def test_a_servo_that_does_what_it_is_told_leaves_the_eq5_gain_as_it_is():
     np.testing.assert_allclose(exact[4:], 0.0, atol=1e-6)
 
 
+def test_the_catch_takes_a_moving_hand_out_and_back():
+    """catch_hand_response with the paper's Eq. 3 and Eq. 5: the hand starts where it was
+    handed over, a hand moving at 1 m/s goes on out by 0.445 m before the catch brings it back
+    (the pendulum is leaned to brake it), and after 4 s it is back near the centre; designed
+    for a servo that does what it is told, the catch is the same."""
+    plain = BalancePolicy(PAPER_EQ3, balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R))
+    response = catch_hand_response(plain, 240)
+    assert response.shape == (240, 2)
+    np.testing.assert_allclose(response[:2], [[1.0, 0.0], [1.0, FRAME_DT]], atol=1e-12)
+    assert response[:, 1].max() == pytest.approx(0.445, abs=0.005)
+    assert response[:, 1].min() >= 0.0  # out, then back: it does not swing past the centre
+    np.testing.assert_allclose(response[-1], 0.0, atol=0.005)
+    exact = np.array([0.0, 0.0, 1.0, 0.0])
+    with_servo = BalancePolicy(PAPER_EQ3, balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R,
+                                                       exact), exact)
+    np.testing.assert_allclose(catch_hand_response(with_servo, 240), response, atol=1e-9)
+
+
 @pytest.fixture(scope="module")
 def calibrated_job(tmp_path_factory):
     """The default job, seed 0, with the estimator's length calibrated whatever it comes out
@@ -151,7 +169,9 @@ def test_the_servo_seen_in_a_trial_predicts_the_hand_and_changes_the_gain(calibr
     u, a = record.commanded[:n], record.hand_accel[:n]
     predicted = p1 * a[1:-1] + p2 * a[:-2] + b0 * u[2:] + b1 * u[1:-1]
     assert np.sqrt(np.mean((a[2:] - predicted) ** 2)) < 0.5 * np.sqrt(np.mean((a - u) ** 2))
-    assert io.load_balance(folder / "trials" / "2" / "model.json").gain.shape == (7,)
+    policy = io.load_balance(folder / "trials" / "2" / "model.json")
+    assert policy.gain.shape == (7,)
+    np.testing.assert_allclose(policy.servo, fit_servo([record]))  # the servo it was designed for
     assert fit_servo([]) is None
 
 

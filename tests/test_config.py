@@ -53,6 +53,7 @@ def _message(overrides: list[str]) -> str:
     ("model.lwr.search.folds=1", "model.lwr.search.folds"),
     ("planner.support.min_relative=0", "planner.support.min_relative"),
     ("planner.braking_fraction=0", "planner.braking_fraction"),
+    ("planner.catch_horizon_s=-1", "planner.catch_horizon_s"),
     ("adjust.strategy=sideways", "adjust.strategy"),
     ("adjust.initial=-0.1", "adjust.initial"),
     ("adjust=c adjust.initial=0.5", "adjust.initial"),

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
+from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline.steps import planner_settings
 from pipeline.task import in_capture_region
-from pipeline.vocabulary import FRAME_DT, TaskModel
+from pipeline.vocabulary import FRAME_DT, BalancePolicy, TaskModel
+from stages.fit import balance_gain, catch_hand_response
 from stages.plan import (
     adjusted_target,
     final_swing_start,
@@ -72,6 +76,39 @@ def test_planned_hand_stays_inside_workspace_minus_margin(config, plan):
 
 def test_planned_hand_stays_inside_the_workspace(config, plan):
     assert np.abs(plan.states[:, 2]).max() < config.robot.hand.workspace_m
+
+
+def test_the_plan_hands_over_a_hand_the_catch_keeps_inside_the_workspace(config, demo, plan):
+    """planner.catch_horizon_s: with a balance controller whose catch takes the handed-over
+    hand 1.5 times as far as the paper's Eq. 5 does, the plan without the catch term hands
+    over a hand that catch would run out of the workspace; with it, the catch stays inside
+    (the stiff penalty: to 0.1 mm) and the plan still ends in the capture region."""
+    policy = BalancePolicy(PAPER_EQ3, balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R))
+    far = 1.5 * catch_hand_response(policy, round(3.0 / FRAME_DT))
+    limit = config.robot.hand.workspace_m - config.planner.workspace_margin_m
+    assert np.abs(far @ plan.states[-1, 2:]).max() > limit + 0.05
+    settings = replace(planner_settings(config), catch_response=tuple(map(tuple, far.tolist())))
+    careful = plan_swing_up(MODEL, adjusted_target(demo, 0.0, 0.0), START, settings)
+    assert np.abs(far @ careful.states[-1, 2:]).max() <= limit + 1e-4
+    assert careful.reaches_capture is True
+    assert abs(careful.states[-1, 3]) < abs(plan.states[-1, 3])
+
+
+def test_the_planner_settings_carry_the_trials_own_catch(config, tmp_path):
+    """planner_settings with the balance policy of a trial's model JSON: the catch of that
+    policy over planner.catch_horizon_s; none with 0 or without a policy."""
+    from pipeline import io
+    from pipeline.config import compose
+
+    policy = BalancePolicy(PAPER_EQ3, balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R))
+    io.write_json(tmp_path / "model.json", {"balance": policy})
+    loaded = io.load_balance(tmp_path / "model.json")
+    assert loaded.servo is None
+    np.testing.assert_allclose(planner_settings(config, loaded).catch_response,
+                               catch_hand_response(policy, round(3.0 / FRAME_DT)))
+    assert planner_settings(config).catch_response == ()
+    off = compose(["tracking=off", "planner.catch_horizon_s=0"])
+    assert planner_settings(off, loaded).catch_response == ()
 
 
 @pytest.mark.parametrize("angle_at", ["mid_frame", "frame_start"])

@@ -6,11 +6,12 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline import io
 from pipeline.steps import local_model_settings, planner_settings
-from pipeline.vocabulary import TaskModel
-from stages.fit import fit_nonparametric
+from pipeline.vocabulary import BalancePolicy, TaskModel
+from stages.fit import balance_gain, catch_hand_response, fit_nonparametric
 from stages.plan import (
     DataSupport,
     adjusted_target,
@@ -115,14 +116,21 @@ def test_the_support_term_keeps_the_plan_where_the_model_has_data(config, demo, 
 @pytest.mark.parametrize("kind", ["parametric", "nonparametric"])
 def test_the_solvers_compressed_system_is_the_plans_least_squares(config, demo, lwr_model,
                                                                   database, kind):
-    # Every term on: workspace (the knots pushed out), data support, step trust region.
+    # Every term on: workspace (the knots pushed out), the catch (one taking the hand twice as
+    # far as the paper's Eq. 5), data support, step trust region.
+    policy = BalancePolicy(PAPER_EQ3, balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R))
+    catch = 2.0 * catch_hand_response(policy, 180)
     settings = replace(planner_settings(config), step_weight=0.5,
-                       support=DataSupport(weight=100.0, min_relative=2.0))
+                       support=DataSupport(weight=100.0, min_relative=2.0),
+                       catch_response=tuple(map(tuple, catch.tolist())))
     model = lwr_model if kind == "nonparametric" else EQ1
     problem = plan_problem(model, adjusted_target(demo, 0.0, 0.0), START, settings, database,
                            0.8 * demo.swing_accel)
     knots = 1.6 * problem.seed
     residuals, jacobian = problem.residuals_and_jacobian(knots)
+    hand = rollout(problem.predict, START, problem.hand_basis @ knots).states[-1, 2:]
+    limit = settings.workspace_m - settings.workspace_margin_m
+    assert np.abs(catch @ hand).max() > limit  # the catch term is active
     # The local models' kernel is cut off at 4 bandwidths: central differences see its steps.
     step, tolerance = (1e-5, 1e-3) if kind == "nonparametric" else (1e-6, 1e-5)
     for j in range(knots.size):

@@ -26,6 +26,14 @@ workspace_weight: 1000000.0
 # ... and so does the point where the hand would stop, braking at this fraction of its
 # acceleration limit: the balance controller inherits the hand's speed at the transition.
 braking_fraction: 0.5
+# ... and so does the balance controller's catch of the hand handed over at the transition:
+# the hand's positions over this long of the catch (Eq. 3 closed by the Eq. 5 gain of the
+# trial's model, the pendulum upright: `stages.fit.catch_hand_response`), linear in the
+# transition's x and x_dot, keep inside the workspace as the plan's own do. Beyond the paper:
+# the demonstrated hand-over (about 1 m/s towards the limit) ran the catch of long, slow
+# pendulums into the limit on every trial; on three draws of 50 plants this takes the default
+# from 47, 47, 45 to 48, 48, 48 successes (README, Robustness). 0: off (the paper's plan).
+catch_horizon_s: 3.0
 max_iterations: 200
 # The data-support term for nonparametric models: planned frames whose model query has a
 # total kernel weight S, relative to the median over the stored points, below min_relative

@@ -317,6 +317,30 @@ def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
     return np.asarray(gain).ravel()
 
 
+def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
+    """The hand's position over `frames` frames of a catch by the balance policy (Eq. 3 closed
+    by Eq. 5), from a unit hand offset (column 0) and a unit hand velocity (column 1) with the
+    pendulum upright and at rest and the servo at rest: (frames, 2).
+
+    The closed loop is linear, so a catch of the hand handed over at (x, x_dot) takes it to
+    `response @ (x, x_dot)`, plus the part of where the pendulum arrives (which Δθ moves, and
+    the planner's catch term leaves out).
+    """
+    servo = None if policy.servo is None else np.asarray(policy.servo, dtype=float)
+    a, b = balance_system(np.asarray(policy.coefficients, dtype=float), servo=servo)
+    if np.size(policy.gain) != a.shape[0]:
+        raise ValueError(f"a balance gain of {np.size(policy.gain)} entries for a state of "
+                         f"{a.shape[0]}: the policy's servo model is missing")
+    closed = a - b @ np.asarray(policy.gain, dtype=float)[None, :]
+    state = np.zeros((a.shape[0], 2))
+    state[2, 0] = state[3, 1] = 1.0
+    response = np.empty((frames, 2))
+    for k in range(frames):
+        response[k] = state[2]
+        state = closed @ state
+    return response
+
+
 def fit_servo(records: list[TrialRecord]) -> np.ndarray | None:
     """The servo as its encoders see it: a[k] = p1 a[k-1] + p2 a[k-2] + b0 u[k] + b1 u[k-1].
 
@@ -359,5 +383,5 @@ def fit_balance(data: BalanceData, q: list[float], r: float,
     the robot's servo (`fit_servo`; None: a hand that does what it is told)."""
     features = np.column_stack([data.states[:-1], data.accel[:-1]])
     coefficients = linear_coefficients(features, data.states[1:, 1])
-    return BalancePolicy(coefficients=coefficients,
-                         gain=balance_gain(coefficients, q, r, servo))
+    return BalancePolicy(coefficients=coefficients, gain=balance_gain(coefficients, q, r, servo),
+                         servo=servo)

@@ -72,6 +72,10 @@ class PlannerSettings:
     # Trust region on the step from the last executed hand motion: weight on (u - u_last)^2
     # per frame (0: off), so that the plan stays where the last trial gave the model data.
     step_weight: float = 0.0
+    # Where the balance controller's catch takes the hand handed over at the transition:
+    # per frame of the catch, the hand's position for a unit hand offset and a unit hand
+    # velocity (`stages.fit.catch_hand_response`); empty: not considered.
+    catch_response: tuple[tuple[float, float], ...] = ()
 
 
 def hand_motion(servo: list[float], commands: np.ndarray) -> np.ndarray:
@@ -480,11 +484,13 @@ def plan_problem(
     """The planning problem of `plan_swing_up`: Eq. 6 residuals on `model` over spline knots.
 
     The residuals are Eq6Weights.residuals' (per frame theta, theta_dot, x, x_dot, then the
-    transition state, then the effort), the workspace term, the data-support term and the
-    step term. Those of the hand's tracking, the effort and the step are affine in the knots
-    (the hand moves with the planned acceleration whatever the model says): their Jacobian
-    is constant, and so is its part of the Gram matrix `system` is factorised from; each
-    evaluation computes only the rest (the pendulum's, the workspace and data-support terms).
+    transition state, then the effort), the workspace term, the catch term (the balance
+    controller's hand positions from the transition's hand, `settings.catch_response`, beyond
+    the same limit), the data-support term and the step term. Those of the hand's tracking,
+    the effort and the step are affine in the knots (the hand moves with the planned
+    acceleration whatever the model says): their Jacobian is constant, and so is its part of
+    the Gram matrix `system` is factorised from; each evaluation computes only the rest (the
+    pendulum's, the workspace, catch and data-support terms).
 
     The step trust region applies when `last_accel` covers the same horizon (a change of c
     changes it: then there is no last motion on this clock to stay near).
@@ -509,6 +515,10 @@ def plan_problem(
     if stepping:
         last = np.asarray(last_accel, dtype=float)
         step_scale = np.sqrt(settings.step_weight)
+    hand_sens = hand_sensitivities(hand_basis)
+    # The catch's hand positions are linear in the transition's (x, x_dot), so in the knots.
+    catch = np.array(settings.catch_response, dtype=float).reshape(-1, 2)
+    catch_jacobian = catch @ hand_sens[-1]
 
     def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """All residuals and the Jacobian of those not affine in q (in order)."""
@@ -518,18 +528,23 @@ def plan_problem(
         stop, d_stop = stopping_point(states[1:], settings.braking_accel)
         excess = np.abs(stop) - limit
         beyond = excess > 0
+        reach = catch @ states[-1, 2:]
+        reach_excess = np.abs(reach) - limit
+        reach_beyond = reach_excess > 0
         support, jac_support = support_residuals(run, settings.support)
         residuals = [reward.residuals(states, accel, target.states),
-                     ws * np.where(beyond, excess, 0.0), support]
+                     ws * np.where(beyond, excess, 0.0),
+                     ws * np.where(reach_beyond, reach_excess, 0.0), support]
         if stepping:
             residuals.append(step_scale * (accel - last))
         jac_stop = sens[1:, 2] + d_stop[:, None] * sens[1:, 3]
         jacobian = np.vstack([(sens[1:, :2] * root_state[:2, None]).reshape(-1, q.size),
                               sens[-1, :2] * root_transition[:2, None],
-                              ws * (beyond * np.sign(stop))[:, None] * jac_stop, jac_support])
+                              ws * (beyond * np.sign(stop))[:, None] * jac_stop,
+                              ws * (reach_beyond * np.sign(reach))[:, None] * catch_jacobian,
+                              jac_support])
         return np.concatenate(residuals), jacobian
 
-    hand_sens = hand_sensitivities(hand_basis)
     affine_rows = [(hand_sens[1:] * root_state[2:, None]).reshape(-1, seed.size),
                    hand_sens[-1] * root_transition[2:, None], basis * np.sqrt(reward.control)]
     if stepping:

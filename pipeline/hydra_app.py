@@ -17,23 +17,24 @@ class CreateTrackingStore(Callback):
     """
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
-        """Validate the base config and create its tracking store."""
+        """Validate the base config's tracking settings and create its tracking store."""
         from omegaconf import OmegaConf
 
-        from pipeline.config import validate
+        from pipeline.config import TrackingConfig, validate
         from pipeline.errors import exit_on_input_error
         from pipeline.job import tracking_uri
 
         @exit_on_input_error
         def create() -> None:
-            # The hydra node is left out unresolved: at multirun start `hydra.job.num` is unset.
+            # Only the tracking node: the rest may need a sweep's values (a swept robot.path)
+            # and is checked per job (and by pipeline.run's preflight). The hydra node is left
+            # out unresolved: at multirun start `hydra.job.num` is unset.
             raw = OmegaConf.to_container(config, resolve=False)
-            raw.pop("hydra", None)
-            cfg = validate(raw)
-            if cfg.tracking.enabled:
+            tracking = validate(raw.get("tracking") or {}, TrackingConfig)
+            if tracking.enabled:
                 from pipeline.tracking import ensure_store
 
-                uri, artifacts = tracking_uri(cfg)
-                ensure_store(uri, cfg.tracking.experiment, artifacts)
+                uri, artifacts = tracking_uri(tracking)
+                ensure_store(uri, tracking.experiment, artifacts)
 
         create()

@@ -16,17 +16,17 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from pipeline.config import PROJECT_ROOT, Config, code_digest
+from pipeline.config import PROJECT_ROOT, Config, TrackingConfig, code_digest
 from pipeline.errors import interruptible, signals_deferred
 from pipeline.steps import run_trials
 
 
-def tracking_uri(config: Config) -> tuple[str, str | None]:
-    """The MLflow tracking URI and artifact root for this config."""
+def tracking_uri(tracking: TrackingConfig) -> tuple[str, str | None]:
+    """The MLflow tracking URI and artifact root for these tracking settings."""
     from pipeline.tracking import default_store
 
-    if config.tracking.uri:
-        return config.tracking.uri, None
+    if tracking.uri:
+        return tracking.uri, None
     return default_store(PROJECT_ROOT)
 
 
@@ -36,7 +36,7 @@ def open_store(config: Config) -> str | None:
         return None
     from pipeline import tracking
 
-    uri, artifacts = tracking_uri(config)
+    uri, artifacts = tracking_uri(config.tracking)
     tracking.ensure_store(uri, config.tracking.experiment, artifacts)
     if not config.tracking.skip_finished:
         return None
@@ -70,7 +70,7 @@ def report(config: Config, job: Path, n_trials: int, job_dir: Path | None = None
     if skip:
         print(skip)
         return
-    uri, _ = tracking_uri(config)
+    uri, _ = tracking_uri(config.tracking)
     tracking.log_job(summary, job, uri, config.tracking.experiment, rrd, job_dir)
 
 

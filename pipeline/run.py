@@ -96,18 +96,25 @@ def preflight(argv: list[str]) -> None:
         overrides = OverridesParser.create().parse_overrides(given)
     except HydraException as error:
         raise InputError(f"config override: {str(error).splitlines()[0]}") from None
-    # The fixed overrides together (a robot model's file and its joint names go together),
-    # then each value of each sweep with them.
+    # The fixed overrides together (a robot model's file and its joint names go together)
+    # with the first value of every sweep (a swept model file is what its fixed joint names
+    # need), then each value of each sweep with the others' first.
     fixed = [o.input_line for o in overrides if not o.is_sweep_override()]
-    checks = [(fixed, "overrides " + " ".join(fixed))]
-    for override in overrides:
-        if override.is_sweep_override():
-            key = override.get_key_element()
-            checks += [(fixed + [f"{key}={value}"], f"override {override.input_line!r}")
-                       for value in override.sweep_string_iterator()]
-    for chosen, origin in checks:
+    swept = {o.get_key_element(): o for o in overrides if o.is_sweep_override()}
+    first = {key: next(iter(o.sweep_string_iterator()), None) for key, o in swept.items()}
+    first = {key: value for key, value in first.items() if value is not None}
+
+    def chosen(**values: str) -> list[str]:
+        """The fixed overrides and one value per sweep: `values` where given, else the first."""
+        return fixed + [f"{key}={value}" for key, value in {**first, **values}.items()]
+
+    checks = [(chosen(), "overrides " + " ".join(chosen()))]
+    for key, override in swept.items():
+        checks += [(chosen(**{key: value}), f"override {override.input_line!r}")
+                   for value in override.sweep_string_iterator()]
+    for composed, origin in checks:
         try:
-            check_user_files(compose(chosen))
+            check_user_files(compose(composed))
         except InputError as error:
             raise InputError(f"{error} (from {origin})") from None
 

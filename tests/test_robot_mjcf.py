@@ -139,6 +139,22 @@ def test_cli_refuses_a_bad_model_before_anything_runs(tmp_path):
     assert not (tmp_path / "job").exists()
 
 
+def test_a_sweep_over_model_files_is_checked_with_each_file(tmp_path, capsys):
+    """preflight of `robot=mjcf robot.path=A,B`: the joint names given once go with each swept
+    file; a file lacking them is refused naming it, before any job."""
+    from pipeline.run import preflight
+
+    models = "conf/robot/models/cartpole.xml,conf/robot/models/cartpole_servo.xml"
+    sweep = ["-m", "robot=mjcf", "robot.hinge=hinge_1", "seed=0,1"]
+    assert preflight([*sweep, f"robot.path={models}"]) is None
+    _, path = _cartpole(tmp_path, 'name="hinge_1"', 'name="elbow"')
+    with pytest.raises(SystemExit) as caught:
+        preflight([*sweep, f"robot.path={models},{path}"])
+    assert caught.value.code == 2
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "'hinge_1'" in lines[0] and str(path) in lines[0]
+
+
 def test_the_built_robot_is_unchanged_by_its_model_reading(config):
     """theta is the built model's qpos itself (sign 1, upright 0): the default's numbers stay."""
     world = build_world(config.robot)

@@ -158,7 +158,7 @@ def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int
     accel = ca.mtimes(ca.DM(problem.basis), q)
     reward = settings.reward
     w_state = ca.DM(np.sqrt(reward.state))
-    limit = settings.workspace_m - settings.workspace_margin_m
+    limit = settings.hand_limit
     ws = math.sqrt(settings.workspace_weight)
     target = case.target.states
     previous = ca.DM(START)

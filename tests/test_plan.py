@@ -92,6 +92,12 @@ def test_the_plan_hands_over_a_hand_the_catch_keeps_inside_the_workspace(config,
     assert np.abs(far @ careful.states[-1, 2:]).max() <= limit + 1e-4
     assert careful.reaches_capture is True
     assert abs(careful.states[-1, 3]) < abs(plan.states[-1, 3])
+    # A catch the plan without the term already keeps inside changes nothing.
+    near = 0.5 * far
+    assert np.abs(near @ plan.states[-1, 2:]).max() < limit
+    settings = replace(settings, catch_response=tuple(map(tuple, near.tolist())))
+    same = plan_swing_up(MODEL, adjusted_target(demo, 0.0, 0.0), START, settings)
+    np.testing.assert_array_equal(same.accel, plan.accel)
 
 
 def test_the_planner_settings_carry_the_trials_own_catch(config, tmp_path):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, make_interp_spline
@@ -76,6 +76,11 @@ class PlannerSettings:
     # per frame of the catch, the hand's position for a unit hand offset and a unit hand
     # velocity (`stages.fit.catch_hand_response`); empty: not considered.
     catch_response: tuple[tuple[float, float], ...] = ()
+
+    @property
+    def hand_limit(self) -> float:
+        """How far out the plan keeps the hand, and the catch: the workspace less its margin."""
+        return self.workspace_m - self.workspace_margin_m
 
 
 def hand_motion(servo: list[float], commands: np.ndarray) -> np.ndarray:
@@ -506,7 +511,7 @@ def plan_problem(
     if model.servo is not None:
         seed = np.linalg.lstsq(hand_basis, target.accel, rcond=None)[0]
     start = np.asarray(start, dtype=float)
-    limit = settings.workspace_m - settings.workspace_margin_m
+    limit = settings.hand_limit
     ws = np.sqrt(settings.workspace_weight)
     reward = settings.reward
     root_state, root_transition = np.sqrt(reward.state), np.sqrt(reward.transition)
@@ -594,6 +599,16 @@ def plan_problem(
                        system=system)
 
 
+def catch_exceeded(problem: PlanProblem, knots: np.ndarray, settings: PlannerSettings) -> bool:
+    """Whether the balance controller's catch of the hand these knots hand over
+    (`settings.catch_response`) leaves the workspace less its margin."""
+    if not settings.catch_response:
+        return False
+    hand = rollout(problem.predict, problem.start, problem.hand_basis @ knots).states[-1, 2:]
+    reach = np.array(settings.catch_response) @ hand
+    return bool(np.abs(reach).max() > settings.hand_limit)
+
+
 def plan_swing_up(
     model: TaskModel, target: Target, start: np.ndarray, settings: PlannerSettings,
     rows: np.ndarray | None = None, last_accel: np.ndarray | None = None,
@@ -611,13 +626,26 @@ def plan_swing_up(
     # single-threaded, 0.48 s with 2; a whole 300-frame plan on a loaded machine took
     # 280-310 ms with only the solver limited, 87 ms with all of it).
     with _blas_threads().limit(limits=1, user_api="blas"):
-        problem = plan_problem(model, target, start, settings, rows, last_accel)
+        # The catch term (`catch_response`) only once the plan without it would run the catch
+        # out of the workspace: a minimum without it that keeps the catch inside is one with it
+        # (the term is zero there), and the stiff term met on the way held the solver along its
+        # boundary (measured: the nonparametric plan's first steps took the catch to 0.77 m,
+        # then 42 evaluations and 146 ms instead of 14 and 49 ms, the same optimum).
+        problem = plan_problem(model, target, start, replace(settings, catch_response=()),
+                               rows, last_accel)
         # Unbounded first only for Eq. 1, which holds everywhere: MINPACK's first trust region
         # is 100 times the knots' size, and sent the nonparametric plan's queries far from the
         # data (measured: 49 evaluations and 203 ms instead of 14 and 59 ms, the same optimum).
+        unbounded_first = model.kind == "parametric"
         knots, cost, iterations = optimise_knots(problem.system, problem.seed,
                                                  settings.accel_limit, settings.max_iterations,
-                                                 unbounded_first=model.kind == "parametric")
+                                                 unbounded_first=unbounded_first)
+        if catch_exceeded(problem, knots, settings):
+            problem = plan_problem(model, target, start, settings, rows, last_accel)
+            knots, cost, more = optimise_knots(
+                problem.system, knots, settings.accel_limit,
+                max(settings.max_iterations - iterations, 1), unbounded_first=unbounded_first)
+            iterations += more
         # The knots are bounded, the cubic spline between them can overshoot: never plan
         # beyond it.
         accel = np.clip(problem.basis @ knots, -settings.accel_limit, settings.accel_limit)

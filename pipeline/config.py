@@ -641,8 +641,9 @@ def job_name(config: dict[str, Any]) -> str:
     return "-".join(str(p) for p in parts) + f"-seed{config['seed']}"
 
 
-def validate(raw: Any, schema: type = Config) -> Any:
-    """Validate a composed config (DictConfig or plain dict) against the schema (a dataclass)."""
+def validate(raw: Any, schema: type = Config, node: str = "") -> Any:
+    """Validate a composed config (DictConfig or plain dict) against the schema (a dataclass);
+    `node` is where it sits in the whole config (e.g. "tracking"), for the error's key."""
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
@@ -657,9 +658,9 @@ def validate(raw: Any, schema: type = Config) -> Any:
     except OmegaConfBaseException as error:
         key = getattr(error, "full_key", None) or "?"
         message = str(error).splitlines()[0]
-        raise InputError(f"config {key}: {message}") from None
+        raise InputError(f"config {node + '.' if node else ''}{key}: {message}") from None
     assert isinstance(config, schema)
-    _finite("", asdict(config))
+    _finite(node, asdict(config))
     return config
 
 

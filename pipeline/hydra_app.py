@@ -30,7 +30,7 @@ class CreateTrackingStore(Callback):
             # and is checked per job (and by pipeline.run's preflight). The hydra node is left
             # out unresolved: at multirun start `hydra.job.num` is unset.
             raw = OmegaConf.to_container(config, resolve=False)
-            tracking = validate(raw.get("tracking") or {}, TrackingConfig)
+            tracking = validate(raw.get("tracking") or {}, TrackingConfig, "tracking")
             if tracking.enabled:
                 from pipeline.tracking import ensure_store
 

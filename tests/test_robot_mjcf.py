@@ -155,6 +155,23 @@ def test_a_sweep_over_model_files_is_checked_with_each_file(tmp_path, capsys):
     assert len(lines) == 1 and "'hinge_1'" in lines[0] and str(path) in lines[0]
 
 
+def test_a_multirun_over_model_files_runs_each(tmp_path):
+    """`python -m pipeline.run -m robot=mjcf robot.path=A,B ...`: one job per model file (the
+    multirun's start had refused the base config, which has no file without the sweep's)."""
+    import json
+
+    models = "conf/robot/models/cartpole.xml,conf/robot/models/cartpole_servo.xml"
+    result = subprocess.run(
+        [sys.executable, "-m", "pipeline.run", "-m", f"hydra.sweep.dir={tmp_path}/sweep",
+         "robot=mjcf", "robot.hinge=hinge_1", f"robot.path={models}", "demo.rescale=true",
+         "trials.max=1", "tracking=off"],
+        capture_output=True, text=True, cwd=PROJECT_ROOT, timeout=600,
+    )
+    assert result.returncode == 0, result.stderr
+    summaries = [json.loads(p.read_text()) for p in (tmp_path / "sweep").rglob("summary.json")]
+    assert sorted(s["config"]["robot"]["path"] for s in summaries) == sorted(models.split(","))
+
+
 def test_the_built_robot_is_unchanged_by_its_model_reading(config):
     """theta is the built model's qpos itself (sign 1, upright 0): the default's numbers stay."""
     world = build_world(config.robot)

@@ -32,7 +32,7 @@ braking_fraction: 0.5
 # transition's x and x_dot, keep inside the workspace as the plan's own do. Beyond the paper:
 # the demonstrated hand-over (about 1 m/s towards the limit) ran the catch of long, slow
 # pendulums into the limit on every trial; on three draws of 50 plants this takes the default
-# from 47, 47, 45 to 48, 48, 48 successes (README, Robustness). 0: off (the paper's plan).
+# from 47, 47, 45 to 48, 49, 48 successes (README, Robustness). 0: off (the paper's plan).
 catch_horizon_s: 3.0
 max_iterations: 200
 # The data-support term for nonparametric models: planned frames whose model query has a

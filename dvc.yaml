@@ -27,6 +27,7 @@ stages:
       - stages/execute/world.py
     params:
       - seed
+      - capture  # the designed swing-up ends inside it
       - demo.path
       - demo.balance_path
       - demo.demonstrator

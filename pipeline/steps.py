@@ -103,7 +103,8 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if d.balance_path:
         _copy_user_file(config, d.balance_path, balance_path, ingest_balance)
     if not d.path:
-        rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
+        capture = (config.capture.angle_rad, config.capture.velocity_rad_s)
+        rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m, capture,
                                    human.balance_after_s, human.angle_noise_rad,
                                    human.position_noise_m, rng_for(config, DEMO_SEED, 0),
                                    human.pump_accel_m_s2)

@@ -41,6 +41,18 @@ def in_capture_region(
     )
 
 
+def capture_depth(state: np.ndarray, angle_rad: float, velocity_rad_s: float) -> float:
+    """How deep inside the capture region a state is: the smallest fraction of a bound left.
+
+    Positive exactly inside `in_capture_region` (up to its boundary) and continuous in the
+    state, so an integrator's event can place a crossing of a tighter region precisely.
+    """
+    theta = float(wrap_angle(state[THETA]))
+    theta_dot = float(state[THETA_DOT])
+    return min(1.0 - abs(theta) / angle_rad, 1.0 - abs(theta_dot) / velocity_rad_s,
+               -theta * theta_dot / (angle_rad * velocity_rad_s))
+
+
 @dataclass(frozen=True)
 class Eq6Weights:
     """Diagonal weights of the Eq. 6 reward: state deviation, effort, and the transition state.

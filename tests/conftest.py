@@ -39,6 +39,12 @@ def config() -> Config:
 
 
 @pytest.fixture(scope="session")
+def capture(config) -> tuple[float, float]:
+    """The configured capture region (conf/config.yaml `capture`): angle, angular velocity."""
+    return config.capture.angle_rad, config.capture.velocity_rad_s
+
+
+@pytest.fixture(scope="session")
 def demo_files(config, tmp_path_factory) -> tuple[Path, Path]:
     """The synthetic demonstrator's swing-up and balancing recordings, as the pipeline writes."""
     from pipeline.steps import demonstrate
@@ -58,22 +64,22 @@ def demo(config, demo_files, tmp_path_factory):
 
 
 @pytest.fixture(scope="session")
-def one_pump_solution(config):
+def one_pump_solution(config, capture):
     """The demonstrator's noise-free one-pump swing-up (the truth behind the recording)."""
     from stages.ingest.demonstrator import design_swing_up
 
     human = config.demo.demonstrator
-    return design_swing_up(1, human.length_m, human.hand_range_m)
+    return design_swing_up(1, human.length_m, human.hand_range_m, capture)
 
 
 @pytest.fixture(scope="session")
-def clean_recording(config):
+def clean_recording(config, capture):
     """A noise-free recorded one-pump demonstration (swing-up then balancing)."""
     from stages.ingest.demonstrator import demonstrate_swing_up
 
     human = config.demo.demonstrator
-    return demonstrate_swing_up(1, human.length_m, human.hand_range_m, human.balance_after_s,
-                                0.0, 0.0, np.random.default_rng(0))
+    return demonstrate_swing_up(1, human.length_m, human.hand_range_m, capture,
+                                human.balance_after_s, 0.0, 0.0, np.random.default_rng(0))
 
 
 @pytest.fixture(scope="session")

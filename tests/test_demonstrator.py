@@ -5,15 +5,34 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.task import in_capture_region
-from stages.ingest.demonstrator import count_half_swings, demonstrate_swing_up, design_swing_up
+from pipeline.config import compose
+from pipeline.task import capture_depth, in_capture_region
+from pipeline.vocabulary import InputError
+from stages.ingest.demonstrator import (
+    CAPTURE_MARGIN,
+    count_half_swings,
+    demonstrate_swing_up,
+    design_swing_up,
+)
+
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
 
 
 @pytest.fixture(scope="module")
-def designs(config, one_pump_solution):
-    """The one- and two-pump swing-ups of conf/demo's human (0.25 m pendulum, 0.35 m range)."""
+def designs(config, capture, one_pump_solution):
+    """The one- and two-pump swing-ups of conf/demo's human (0.18 m pendulum, 0.4 m range)."""
     human = config.demo.demonstrator
-    return {1: one_pump_solution, 2: design_swing_up(2, human.length_m, human.hand_range_m)}
+    return {1: one_pump_solution,
+            2: design_swing_up(2, human.length_m, human.hand_range_m, capture)}
+
+
+def assert_ends_inside_with_margin(end: np.ndarray, capture: tuple[float, float]) -> None:
+    """The end state lies `CAPTURE_MARGIN` inside every bound of the capture region (a
+    crossing placed by the integrator, not a float's last bits, decides it is inside)."""
+    assert in_capture_region(end, *capture)
+    assert capture_depth(end, *capture) == pytest.approx(CAPTURE_MARGIN, abs=1e-6)
+    assert in_capture_region(end, *(bound * (1 - 0.5 * CAPTURE_MARGIN) for bound in capture))
 
 
 def _turning_points(solution) -> int:
@@ -25,15 +44,15 @@ def _turning_points(solution) -> int:
 
 
 @pytest.mark.parametrize("pumps", [1, 2])
-def test_number_of_half_swings_before_the_final_rise(designs, pumps):
+def test_number_of_half_swings_before_the_final_rise(designs, capture, pumps):
     solution = designs[pumps]
     assert count_half_swings(solution.y[0]) == pumps
     assert _turning_points(solution) == pumps  # independently of count_half_swings
     # It starts hanging at rest and ends rising to upright inside the capture region.
     np.testing.assert_allclose(solution.y[:, 0], [-np.pi, 0.0, 0.0, 0.0])
     end = solution.y[:, -1]
-    assert in_capture_region(end, 0.5, 3.0)
-    assert -0.5 < end[0] < 0.0 and end[1] > 0.0
+    assert_ends_inside_with_margin(end, capture)
+    assert -capture[0] < end[0] < 0.0 and end[1] > 0.0
 
 
 @pytest.mark.parametrize("pumps", [1, 2])
@@ -46,18 +65,18 @@ def test_swing_up_keeps_the_hand_within_hand_range(config, designs, pumps):
 
 
 @pytest.mark.parametrize("pumps", [1, 2])
-def test_recorded_demonstration_keeps_the_hand_within_hand_range(config, pumps,
+def test_recorded_demonstration_keeps_the_hand_within_hand_range(config, capture, pumps,
                                                                  clean_recording):
     human = config.demo.demonstrator
     rec = clean_recording if pumps == 1 else demonstrate_swing_up(
-        2, human.length_m, human.hand_range_m, human.balance_after_s, 0.0, 0.0,
+        2, human.length_m, human.hand_range_m, capture, human.balance_after_s, 0.0, 0.0,
         np.random.default_rng(0))
     assert np.abs(rec.x).max() <= human.hand_range_m
 
 
-def test_another_seed_changes_the_noise_not_the_motion(config, clean_recording):
+def test_another_seed_changes_the_noise_not_the_motion(config, capture, clean_recording):
     human = config.demo.demonstrator
-    args = (1, human.length_m, human.hand_range_m, human.balance_after_s,
+    args = (1, human.length_m, human.hand_range_m, capture, human.balance_after_s,
             human.angle_noise_rad, human.position_noise_m)
     first = demonstrate_swing_up(*args, np.random.default_rng(1))
     second = demonstrate_swing_up(*args, np.random.default_rng(2))
@@ -78,24 +97,31 @@ def test_another_seed_changes_the_noise_not_the_motion(config, clean_recording):
                        second.theta - clean_recording.theta)[0, 1] < 0.3
 
 
-def test_two_pump_demo_pumps_twice_well_below_upright():
+def test_two_pump_demo_pumps_twice_well_below_upright(capture):
     """conf/demo/two_pump: two pumps, the second peaking over 1 rad from upright (the hardest
     two-pump swing-up all but enters the capture region there), then the rise to upright."""
-    from pipeline.config import compose
-
     human = compose(["demo=two_pump"]).demo.demonstrator
-    solution = design_swing_up(human.pumps, human.length_m, human.hand_range_m,
+    solution = design_swing_up(human.pumps, human.length_m, human.hand_range_m, capture,
                                human.pump_accel_m_s2)
     assert count_half_swings(solution.y[0]) == 2
     theta = solution.y[0]
     before_rise = theta[: int(np.argmin(theta)) + 1]  # up to the second pump's far turn
     assert np.min(np.abs(np.r_[before_rise, before_rise + 2 * np.pi])) > 1.0
-    assert in_capture_region(solution.y[:, -1], 0.5, 3.0)
+    assert_ends_inside_with_margin(solution.y[:, -1], capture)
 
 
-def test_a_pumping_acceleration_that_cannot_give_the_pumps_is_refused():
+@pytest.mark.parametrize("pumps", [1, 2])
+def test_the_swing_up_ends_inside_the_configured_capture_region(pumps):
+    """The region given is the one ended in, not the paper's 0.5 rad and 3 rad/s."""
+    human = compose([]).demo.demonstrator
+    tighter = (0.4, 2.5)
+    solution = design_swing_up(pumps, human.length_m, human.hand_range_m, tighter)
+    assert_ends_inside_with_margin(solution.y[:, -1], tighter)
+    paper = design_swing_up(pumps, human.length_m, human.hand_range_m, (0.5, 3.0))
+    assert capture_depth(paper.y[:, -1], *tighter) < CAPTURE_MARGIN
+
+
+def test_a_pumping_acceleration_that_cannot_give_the_pumps_is_refused(capture):
     """A given pump_accel that gives another number of pumps: one line naming the field."""
-    from pipeline.vocabulary import InputError
-
     with pytest.raises(InputError, match="pump_accel_m_s2"):
-        design_swing_up(2, 0.18, 0.4, pump_accel=12.0)
+        design_swing_up(2, 0.18, 0.4, capture, pump_accel=12.0)

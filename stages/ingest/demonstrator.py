@@ -14,12 +14,17 @@ import control
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from pipeline.task import in_capture_region
+from pipeline.task import capture_depth
 from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
 
 # The human's balance reward: the paper's Eq. 4 weights (its gains resemble the human's, §5).
 HUMAN_BALANCE_Q = np.diag([1200.0, 25.0, 125.0, 50.0])
 HUMAN_BALANCE_R = np.array([[1.5]])
+
+# The designed swing-up ends this fraction of each bound inside the capture region: far more
+# than the last bits in which CPUs differ, so whether it ends inside never rests on them, and
+# little enough to leave the demonstration's motion as it was.
+CAPTURE_MARGIN = 0.001
 
 
 @dataclass(frozen=True)
@@ -54,13 +59,15 @@ def _simulate(fun, state0, t_end: float, max_step: float = 1e-3):
                      max_step=max_step)
 
 
-def energy_swing_up(length: float, accel_max: float, kick_sign: float, horizon: float = 6.0):
+def energy_swing_up(length: float, accel_max: float, kick_sign: float,
+                    capture: tuple[float, float], horizon: float = 6.0):
     """A human-like swing-up: pump energy towards the upright's, keep the hand near centre.
 
     The hand acceleration u = a_max tanh(-k E theta_dot cos(theta) / a_max) raises the energy
     E = l^2 theta_dot^2 / 2 + g l (cos(theta) - 1) towards 0 (upright at rest), since
     dE/dt = l theta_dot u cos(theta); a short kick starts the swing; a weak PD keeps the hand
-    near the centre. Integration stops where the capture region of §5 is entered.
+    near the centre. Integration stops `CAPTURE_MARGIN` inside the capture region of §5
+    (`capture`: its angle [rad] and angular velocity [rad/s]).
     """
     kick_s, energy_gain, centre_kp, centre_kv = 0.2, 40.0, 10.0, 6.0
 
@@ -73,9 +80,10 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float, horizon: 
         return pump - centre_kp * x - centre_kv * x_dot
 
     def captured(t: float, s: np.ndarray) -> float:
-        return 1.0 if in_capture_region(s, 0.5, 3.0) else -1.0
+        return capture_depth(s, *capture) - CAPTURE_MARGIN
 
     captured.terminal = True
+    captured.direction = 1.0
     return solve_ivp(
         lambda t, s: point_mass_dynamics(s, accel(t, s), length),
         (0.0, horizon), np.array([-np.pi, 0.0, 0.0, 0.0]), events=captured,
@@ -84,8 +92,9 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float, horizon: 
 
 
 def design_swing_up(pumps: int, length: float, hand_range: float,
-                    pump_accel: float | None = None):
-    """The human's swing-up with `pumps` half swings before the final rise to theta = 0.
+                    capture: tuple[float, float], pump_accel: float | None = None):
+    """The human's swing-up with `pumps` half swings before the final rise to theta = 0,
+    ending inside the `capture` region (angle [rad], angular velocity [rad/s]).
 
     With `pump_accel` None the human pumps as hard as the asked number of pumps allows: the
     largest pumping acceleration (from a fixed grid, so the result is deterministic) that gives
@@ -97,7 +106,7 @@ def design_swing_up(pumps: int, length: float, hand_range: float,
     kick_sign = 1.0 if pumps % 2 else -1.0
     candidates = np.arange(16.0, 2.0, -0.25) if pump_accel is None else [pump_accel]
     for accel_max in candidates:
-        sol = energy_swing_up(length, float(accel_max), kick_sign)
+        sol = energy_swing_up(length, float(accel_max), kick_sign, capture)
         end = sol.y[:, -1]
         if (sol.status == 1 and abs(end[0]) < 1.0 and count_half_swings(sol.y[0]) == pumps
                 and np.abs(sol.y[2]).max() <= hand_range):
@@ -130,6 +139,7 @@ def demonstrate_swing_up(
     pumps: int,
     length: float,
     hand_range: float,
+    capture: tuple[float, float],
     balance_after: float,
     angle_noise: float,
     position_noise: float,
@@ -137,7 +147,7 @@ def demonstrate_swing_up(
     pump_accel: float | None = None,
 ) -> Recording:
     """A recorded human swing-up with `pumps` pumps, then `balance_after` s of balancing."""
-    swing = design_swing_up(pumps, length, hand_range, pump_accel)
+    swing = design_swing_up(pumps, length, hand_range, capture, pump_accel)
     duration = swing.t[-1]
     gain = human_balance_gain(length)
     balance = _simulate(

@@ -188,7 +188,9 @@ stages:
         - outputs/trials/${key}/database.npz
 
   # Outputs are not cached: the run-cache never restores this stage without running it, so
-  # MLflow logging and the Rerun recording are never skipped.
+  # MLflow logging and the Rerun recording are never skipped. The recording,
+  # outputs/swingup.rrd, is no output: its bytes differ from run to run, which would change
+  # dvc.lock every time.
   report:
     cmd: python -m pipeline.dvc_stages report
     deps:
@@ -220,8 +222,6 @@ stages:
       - outputs/figures:
           cache: false
       - outputs/plots:
-          cache: false
-      - outputs/swingup.rrd:
           cache: false
       - outputs/report:
           cache: false

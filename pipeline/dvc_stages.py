@@ -61,7 +61,8 @@ def main(argv: list[str] | None = None) -> None:
 
         steps.summarize(config, OUTPUTS, UNROLLED_TRIALS)
         report(config, OUTPUTS, UNROLLED_TRIALS)
-        write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)")
+        write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)",
+                     stamped=False)
 
 
 def composed_params(overrides: list[str] | None = None) -> dict:

@@ -575,22 +575,27 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
     io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 
-def write_report(jobs: list[Job], out: Path, source: str) -> Path:
-    """Write report.md and its images into `out` (replacing it whole); return report.md."""
+def write_report(jobs: list[Job], out: Path, source: str, stamped: bool = True) -> Path:
+    """Write report.md and its images into `out` (replacing it whole); return report.md.
+
+    `stamped` adds the date and the commit; a DVC output leaves them out, since they would
+    change its hash on every run.
+    """
     configurations = group(jobs)
     with io.replaced_folder(out) as staging:
-        _write_contents(configurations, staging, source, len(jobs))
+        _write_contents(configurations, staging, source, len(jobs), stamped)
     return Path(out) / "report.md"
 
 
 def _write_contents(configurations: list[Configuration], folder: Path, source: str,
-                    n_jobs: int) -> None:
+                    n_jobs: int, stamped: bool) -> None:
     """The report's Markdown and images in `folder`."""
     success_figure(configurations, folder / "trials_to_success.png")
+    stamp = (f" Written {date.today().isoformat()} at commit {project_commit() or 'unknown'}."
+             if stamped else "")
     parts = [
         "# Robot learning from demonstration: our runs beside Atkeson & Schaal (1997)",
-        f"Source: `{source}`, {n_jobs} jobs in {len(configurations)} configurations. "
-        f"Written {date.today().isoformat()} at commit {project_commit() or 'unknown'}.",
+        f"Source: `{source}`, {n_jobs} jobs in {len(configurations)} configurations.{stamp}",
         "## Trials to success",
         "The trial on which the pendulum was first swung up and balanced, over the seeds run. "
         "The median counts a seed that never succeeded as later than any trial.",

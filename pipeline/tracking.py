@@ -34,7 +34,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pipeline import io
-from pipeline.config import job_name
+from pipeline.config import job_name, project_commit
 from pipeline.errors import signals_deferred
 from pipeline.vocabulary import FRAME_DT, THETA, InputError, X
 
@@ -273,6 +273,9 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         "success": str(bool(summary["success"])).lower(),
         "job_dir": str(Path(job_dir or job).resolve()),
     }
+    commit = project_commit()
+    if commit:  # the DVC report leaves the commit out of its outputs; the run keeps it
+        tags["commit"] = commit
     metrics = [("success", float(bool(summary["success"])), 0), ("trials_run", len(trials), 0)]
     if summary.get("trials_to_success") is not None:
         metrics.append(("trials_to_success", float(summary["trials_to_success"]), 0))

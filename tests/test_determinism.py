@@ -137,3 +137,23 @@ def test_bytecode_in_stage_folders_leaves_the_dvc_pipeline_up_to_date(started):
     status = subprocess.run([dvc, "status", "--quiet"], cwd=copy, capture_output=True,
                             text=True, env={**env, "DVC_NO_ANALYTICS": "1"})
     assert status.returncode == 0, status.stdout + status.stderr
+
+
+def test_a_second_dvc_repro_is_up_to_date_and_a_forced_report_keeps_dvc_lock(started):
+    """`make repro` twice: nothing to run the second time; the report stage run again writes
+    the same outputs (no date, commit or recording among them), so dvc.lock stays as it was."""
+    root, runs = started
+    runs["dvc"].finish()
+    copy = root / "project"
+    dvc = str(Path(sys.executable).parent / "dvc")
+    env = {**os.environ, "PATH": str(Path(sys.executable).parent) + os.pathsep
+           + os.environ["PATH"], "DVC_NO_ANALYTICS": "1"}
+    lock = (copy / "dvc.lock").read_bytes()
+    again = subprocess.run([dvc, "repro"], cwd=copy, capture_output=True, text=True, env=env)
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert "Data and pipelines are up to date" in again.stdout, again.stdout
+    forced = subprocess.run([dvc, "repro", "--force", "--single-item", "report"], cwd=copy,
+                            capture_output=True, text=True, env=env)
+    assert forced.returncode == 0, forced.stdout + forced.stderr
+    assert (copy / "dvc.lock").read_bytes() == lock
+    assert "Written" not in (copy / "outputs" / "report" / "report.md").read_text()

@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 export DVC_NO_ANALYTICS := 1
 export MPLBACKEND := Agg
 
-.PHONY: setup repro test test-fast lint params clean
+.PHONY: setup repro test test-other-cpu test-fast lint params clean
 
 setup: $(STAMP)
 
@@ -23,9 +23,15 @@ repro: setup
 	test -d .git || git init -q
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/dvc repro
 
-# The test suite, slow end-to-end tests included (CI runs exactly this).
+# The test suite, slow end-to-end tests included, then its numerics-sensitive part again as on
+# another CPU (CI runs exactly this; docs/testing.md).
 test: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+	$(MAKE) --no-print-directory test-other-cpu
+
+test-other-cpu: setup
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python tests/other_cpu.py \
+		$(BIN)/python -m pytest -q -m numerics
 
 test-fast: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -m "not slow"

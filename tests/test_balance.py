@@ -11,6 +11,9 @@ from stages.fit import balance_gain, balance_system, catch_hand_response, fit_ba
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 PAPER_EQ3 = np.array([0.47, 0.997, 0.0051, 0.0058, 0.052])
 PAPER_EQ4_Q = [1200.0, 25.0, 125.0, 50.0]
 PAPER_EQ4_R = 1.5

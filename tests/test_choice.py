@@ -11,6 +11,9 @@ from pipeline.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
 from stages.evaluate.choice import choose_parameter, explained, on_phase
 from stages.plan import adjusted_target, plan_swing_up
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 MODEL = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57)
 AUTO = adjust_settings(compose(["adjust=auto"]))  # the shipped candidates and their searches
 

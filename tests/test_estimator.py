@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from filterpy.kalman import ExtendedKalmanFilter
 from scipy.linalg import block_diag
 
 from pipeline.vocabulary import FRAME_DT
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator, ideal_propagate
+
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
 
 LENGTH, DELAY = 0.29, 0.12
 H = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])

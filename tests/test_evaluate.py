@@ -15,6 +15,9 @@ from stages.evaluate import (
     next_learner_state,
 )
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 CAPTURE_ANGLE = 0.5
 DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
                              min_parameter_change=0.01)

@@ -10,6 +10,9 @@ from pipeline.task import in_capture_region
 from pipeline.vocabulary import FRAME_DT, InputError
 from stages.ingest import ingest_demonstration
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 CAPTURE_ANGLE, CAPTURE_VELOCITY = 0.5, 3.0
 
 

@@ -8,6 +8,9 @@ import pytest
 from pipeline.vocabulary import InputError
 from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression, tune_bandwidths
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 RNG = np.random.default_rng(7)
 
 

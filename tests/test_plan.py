@@ -23,6 +23,9 @@ from stages.plan import (
     theta_dot_model,
 )
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 START = np.array([-np.pi, 0.0, 0.0, 0.0])
 # Close to the paper's trial-2 fit (alpha1 = 0.0056, alpha2 = 0.5506).
 MODEL = TaskModel(kind="parametric", alpha1=0.006, alpha2=0.55, n_frames=57)

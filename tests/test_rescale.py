@@ -10,6 +10,9 @@ from pipeline.steps import demo_length_ratio, ingest_swing_up
 from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
 from stages.ingest import froude_rescaled
 
+# Floating-point results: `make test` runs this module again as on another CPU.
+pytestmark = pytest.mark.numerics
+
 
 def _half_periods(theta: np.ndarray, dt: float) -> float:
     """The mean time between crossings of hanging (-pi) of a swing."""

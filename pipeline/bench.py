@@ -23,7 +23,6 @@ import dataclasses
 import json
 import math
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -38,6 +37,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from pipeline.config import PROJECT_ROOT, Config, compose, project_commit
+from pipeline.machine import describe, machine
 from pipeline.vocabulary import (
     FRAME_DT,
     GRAVITY,
@@ -481,11 +481,12 @@ def table(results: dict) -> str:
     return "\n".join(lines)
 
 
-def machine() -> dict:
+def run_facts() -> dict:
     """Date, machine and commit of a benchmark run."""
-    return {"date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "cores": os.cpu_count(),
-            "machine": platform.processor() or platform.machine(), "commit": project_commit(),
-            "python": platform.python_version()}
+    facts = machine()
+    return {"date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "cores": facts["cores"],
+            "machine": describe(facts), "machine_facts": facts, "commit": project_commit(),
+            "python": facts["python"]}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -501,7 +502,7 @@ def main(argv: list[str] | None = None) -> int:
         print(MISSING_CASADI, file=sys.stderr)
         return 2
     repeats = 3 if args.quick else 7
-    results = {**machine(), "quick": args.quick}
+    results = {**run_facts(), "quick": args.quick}
     with tempfile.TemporaryDirectory(prefix="swingup-bench-") as tmp:
         work = Path(tmp)
         one = planning_case(["model=parametric", "demo=one_pump"], work)
@@ -517,7 +518,7 @@ def main(argv: list[str] | None = None) -> int:
         results.update(bench_jobs(work, 1 if args.quick else 3, args.quick))
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(results, indent=2) + "\n")
-    print(f"{results['date']}, {results['cores']} cores, commit {results['commit']}"
+    print(f"{results['date']}, {results['machine']}, commit {results['commit']}"
           f"{' (quick)' if args.quick else ''}")
     print(table(results))
     print(f"-> {args.output}")

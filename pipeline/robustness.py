@@ -47,6 +47,7 @@ from pipeline.config import (
     project_commit,
 )
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
+from pipeline.machine import describe, machine
 from pipeline.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
@@ -185,7 +186,7 @@ def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
     methods = [*configs, CEM] + ([LARGE] if study.large.plants else [])
     return {
         "date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "commit": project_commit(),
-        "code_digest": code_digest(), "workers": workers(study.n_jobs),
+        "machine": machine(), "code_digest": code_digest(), "workers": workers(study.n_jobs),
         "wall_time_s": wall, "study": study.as_dict(), "methods": methods,
         "budgets": {m: study.large.trials if m == LARGE else study.trials for m in methods},
         "plants": [{"index": p.index, "seed": p.seed, "parameters": p.parameters(),
@@ -348,8 +349,9 @@ def markdown(results: dict) -> str:
         f"with {study['large']['trials']} trials, population {study['large']['population']} "
         f"and {study['large']['elites']} elites, on the first "
         f"{min(study['large']['plants'], study['plants'])} plants).",
-        f"Run {results['date']} at commit {results['commit'] or 'unknown'}: "
-        f"{results['wall_time_s']:.0f} s wall time on {results['workers']} worker processes.",
+        f"Run {results['date']} at commit {results['commit'] or 'unknown'} on "
+        f"{describe(results['machine'])}: {results['wall_time_s']:.0f} s wall time on "
+        f"{results['workers']} worker processes.",
         summary_table(results),
         "![Success rate against trials, and trials to success](robustness.png)",
         "## Plants a learner configuration failed on",

@@ -21,6 +21,7 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, Config, code_digest
+from pipeline.pause import pause_point
 from pipeline.vocabulary import (
     FRAME_DT,
     BalanceData,
@@ -525,6 +526,8 @@ def run_trials(config: Config, job: Path) -> dict:
         plan(config, job, k)
         execute(config, job, k)
         evaluate(config, job, k)
+        # A test may hold the job here, trial k's outputs staged (pipeline.pause); else a no-op.
+        pause_point("trial_done")
         if _previous(job, k + 1).succeeded:
             break
     return summarize(config, job, config.trials.max)

@@ -36,6 +36,7 @@ import numpy as np
 from pipeline import io
 from pipeline.config import job_name
 from pipeline.errors import signals_deferred
+from pipeline.pause import pause_point
 from pipeline.vocabulary import FRAME_DT, THETA, InputError, X
 
 if TYPE_CHECKING:
@@ -302,6 +303,9 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
                 _log_files(client, child_id, [folder / name for name in (
                     "trial.png", "record.npz", "plan.npz", "evaluation.json", "model.json",
                     "trial.rrd")])
+            # A test may hold the job here, the parent RUNNING and a trial run logged
+            # (pipeline.pause), to check a signal now ends the parent KILLED; else a no-op.
+            pause_point("logging")
         _log_files(client, parent_id, [job / "summary.json", rrd])
         _log_files(client, parent_id, [job / "figures" / "learning.png"], "figures")
     return parent_id

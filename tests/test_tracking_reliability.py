@@ -3,7 +3,8 @@ subprocesses of the Hydra app and the DVC report stage, real signals.
 
 - A job logs to a real server and its runs read back; an unreachable server stops the job in
   seconds with one line, exit status 2, before any trial runs.
-- SIGINT/SIGTERM mid-trial leave no run and no files; while logging, the runs end KILLED.
+- SIGINT/SIGTERM sent while the job waits at a pause point (`pipeline.pause`): after trial 1
+  they leave no run and no files; while logging, the runs end KILLED.
 - A re-run skips jobs whose config already FINISHED (digest tag) and runs the missing ones;
   the DVC report stage logs once.
 - 8 joblib workers writing to one fresh SQLite store lose no run, metric point or artifact.
@@ -11,7 +12,6 @@ subprocesses of the Hydra app and the DVC report stage, real signals.
 
 from __future__ import annotations
 
-import contextlib
 import http.server
 import json
 import os
@@ -30,11 +30,13 @@ import pytest
 import yaml
 
 from pipeline.config import PROJECT_ROOT, compose
+from pipeline.pause import PAUSE_ENV
 from pipeline.vocabulary import InputError
 
 MLFLOW = Path(sys.executable).with_name("mlflow")
 SERVER_START_S = 120
 ENV = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
+PAUSED_S = 900  # a job reaches its pause point in well under a minute on an idle machine
 
 
 def _free_port() -> int:
@@ -44,10 +46,10 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _start(args: list[str], module: str = "pipeline.run", cwd: Path = PROJECT_ROOT
-           ) -> subprocess.Popen:
+def _start(args: list[str], module: str = "pipeline.run", cwd: Path = PROJECT_ROOT,
+           env: dict[str, str] = ENV) -> subprocess.Popen:
     """Start `python -m module args` in its own session, capturing its output."""
-    return subprocess.Popen([sys.executable, "-m", module, *args], cwd=cwd, env=ENV,
+    return subprocess.Popen([sys.executable, "-m", module, *args], cwd=cwd, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
 
@@ -286,36 +288,28 @@ def test_tracking_uri_without_a_scheme_is_refused():
 # Interrupted jobs
 
 
-def _running_in_sqlite(db: Path) -> bool:
-    """Whether a run in the SQLite store is RUNNING, read straight from its table.
+def _start_paused(args: list[str], point: str, marker: Path) -> subprocess.Popen:
+    """Start the Hydra app so that it waits at pause point `point` (see `pipeline.pause`)."""
+    return _start(args, env={**ENV, PAUSE_ENV: f"{point}:{marker}"})
 
-    A job logs for a fraction of a second; MLflow's client takes about as long to answer a
-    search on a busy machine, and the signal then missed the logging (or never found it).
+
+def _wait_paused(proc: subprocess.Popen, marker: Path, timeout: float = PAUSED_S) -> None:
+    """Wait until the job has written the pause point's marker; fail if it ends first.
+
+    The job then waits there for a signal, so whatever the test sends next arrives at that
+    point however slow the machine is.
     """
-    import sqlite3
-
-    if not db.exists():
-        return False
-    try:
-        with contextlib.closing(sqlite3.connect(f"file:{db}?mode=ro", uri=True,
-                                                timeout=0.05)) as connection:
-            return connection.execute(
-                "SELECT 1 FROM runs WHERE status = 'RUNNING' LIMIT 1").fetchone() is not None
-    except sqlite3.OperationalError:  # the store's tables are still being created, or locked
-        return False
-
-
-def _wait_for(condition: Any, proc: subprocess.Popen, what: str, timeout: float = 300,
-              poll_s: float = 0.005) -> None:
-    """Poll `condition()` until true; fail if the process ends first or time runs out."""
     deadline = time.monotonic() + timeout
-    while not condition():
+    while not marker.exists():
         if proc.poll() is not None:
-            pytest.fail(f"the job ended before {what}: {proc.communicate()}")
+            status, _, err = _finish(proc)
+            pytest.fail(f"the job ended (status {status}) before {marker.name}:\n{err[-3000:]}")
         if time.monotonic() > deadline:
-            proc.kill()
-            pytest.fail(f"no {what} within {timeout} s")
-        time.sleep(poll_s)
+            os.killpg(proc.pid, signal.SIGKILL)
+            _, _, err = _finish(proc)
+            pytest.fail(f"no {marker.name} within {timeout} s:\n{err[-3000:]}")
+        time.sleep(0.05)
+    assert marker.read_text().split() == [str(proc.pid)]
 
 
 def _assert_interrupted(proc: subprocess.Popen, signum: int) -> None:
@@ -334,8 +328,8 @@ def test_a_signal_inside_a_deferred_block_arrives_when_it_ends():
     finished, before = [], signal.getsignal(signal.SIGTERM)
     with pytest.raises(Interrupted) as caught, interruptible():
         with signals_deferred():
-            os.kill(os.getpid(), signal.SIGTERM)
-            time.sleep(0.05)
+            # raise_signal runs the (deferring) Python handler before it returns, on this thread.
+            signal.raise_signal(signal.SIGTERM)
             finished.append(True)
         finished.append(False)  # not reached: Interrupted is raised as the block ends
     assert finished == [True] and caught.value.signum == signal.SIGTERM
@@ -345,11 +339,14 @@ def test_a_signal_inside_a_deferred_block_arrives_when_it_ends():
 @pytest.mark.parametrize("signum", [signal.SIGTERM,
                                     pytest.param(signal.SIGINT, marks=pytest.mark.slow)])
 def test_signal_mid_trial_leaves_no_run_and_no_files(tmp_path, signum):
-    """MLflow is written only after the trials: a job stopped in trial 1 leaves nothing."""
+    """MLflow is written only after the trials: a job stopped after trial 1 leaves nothing."""
     uri = _sqlite(tmp_path)
     out = tmp_path / "outputs"
-    proc = _start([f"hydra.run.dir={out}/job", f"tracking.uri={uri}", "tracking.experiment=sig"])
-    _wait_for(lambda: list(out.glob(".job.staging.*/trials/1/model.json")), proc, "trial 1")
+    marker = tmp_path / "trial_done"
+    proc = _start_paused([f"hydra.run.dir={out}/job", f"tracking.uri={uri}",
+                          "tracking.experiment=sig"], "trial_done", marker)
+    _wait_paused(proc, marker)
+    assert list(out.glob(".job.staging.*/trials/1/evaluation.json"))  # trial 1 is staged
     proc.send_signal(signum)
     _assert_interrupted(proc, signum)
     assert list(out.iterdir()) == []  # neither the job folder nor its staging folder
@@ -364,11 +361,13 @@ def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path
     uri = _sqlite(tmp_path)
     out = tmp_path / "outputs"
     args = [f"tracking.uri={uri}", "tracking.experiment=log", "tracking.rerun=false", "seed=0"]
-    proc = _start([f"hydra.run.dir={out}/job", *args])
-    # The job creates the store before trial 1; only then may this process open it.
-    _wait_for(lambda: list(out.glob(".job.staging.*/trials/1")), proc, "trial 1")
-    _wait_for(lambda: _running_in_sqlite(tmp_path / "mlflow.db"), proc, "a RUNNING run",
-              poll_s=0.001)
+    marker = tmp_path / "logging"
+    proc = _start_paused([f"hydra.run.dir={out}/job", *args], "logging", marker)
+    _wait_paused(proc, marker)
+    # The job waits between store calls, so this process may read the store now.
+    [parent] = _parents(uri, "log")
+    assert parent.info.status == "RUNNING"
+    assert [c.info.status for c in _children(uri, "log", parent.info.run_id)] == ["FINISHED"]
     proc.send_signal(signal.SIGTERM)
     _assert_interrupted(proc, signal.SIGTERM)
     runs = _runs(uri, "log")

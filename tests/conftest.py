@@ -7,12 +7,18 @@ one-pump demonstration, and one full `run_trials` job in a temporary folder.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from pipeline.config import Config, compose
+from pipeline.pause import PAUSE_ENV
+
+# Only a test that starts a job to interrupt it sets the pause point, for that job alone; one
+# left in the shell would hold every in-process job of the suite at its pause point.
+os.environ.pop(PAUSE_ENV, None)
 
 CAPTURE = (0.5, 3.0)  # the paper's capture region (§5): 0.5 rad, 3 rad/s
 

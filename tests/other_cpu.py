@@ -12,28 +12,22 @@ from __future__ import annotations
 import os
 import sys
 
-from numpy._core._multiarray_umath import __cpu_features__
-from threadpoolctl import threadpool_info
+from pipeline.machine import blas_kernels, simd_group
 
-# Newest first: the feature groups numpy dispatches to, and what to disable where one is present.
-DISPATCH_GROUPS = (
-    ("X86_V4", "X86_V4 AVX512_ICL AVX512_SPR"),
-    ("X86_V3", "X86_V3"),
-)
+# What to disable where a dispatch group is the newest this machine has (older: nothing).
+DISABLED = {"X86_V4": "X86_V4 AVX512_ICL AVX512_SPR", "X86_V3": "X86_V3"}
 # An OpenBLAS kernel every x86-64 CPU with AVX runs; on such a CPU itself, the one before it.
 OTHER_KERNEL, OLDER_KERNEL = "Sandybridge", "Nehalem"
 
 
 def disabled_features() -> str:
     """The value of NPY_DISABLE_CPU_FEATURES that takes away this machine's newest group."""
-    return next((value for group, value in DISPATCH_GROUPS if __cpu_features__.get(group)), "")
+    return DISABLED.get(simd_group(), "")
 
 
 def other_kernel() -> str:
     """An OpenBLAS kernel other than the one this machine's OpenBLAS picks by itself."""
-    kernels = {info.get("architecture") for info in threadpool_info()
-               if info.get("internal_api") == "openblas"}
-    return OLDER_KERNEL if OTHER_KERNEL in kernels else OTHER_KERNEL
+    return OLDER_KERNEL if OTHER_KERNEL in blas_kernels() else OTHER_KERNEL
 
 
 def other_cpu_environment() -> dict[str, str]:

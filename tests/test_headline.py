@@ -43,11 +43,6 @@ def _jobs(cases: dict[str, tuple[str, ...]], seeds: tuple[int, ...]) -> dict[tup
     return dict(zip(keys, summaries, strict=True))
 
 
-def _trials_to_success(summary: dict) -> int | None:
-    """The trial that first succeeded, None if none did."""
-    return summary["trials_to_success"]
-
-
 @pytest.fixture(scope="module")
 def jobs() -> dict[tuple, dict]:
     """The headline configurations on SEEDS."""
@@ -63,7 +58,7 @@ def test_imitation_does_not_get_halfway_up(jobs):
 
 def test_parametric_one_pump_succeeds_by_trial_2(jobs):
     """§6.1: with the learned Eq. 1 model the first planned trial swings up and balances."""
-    found = {seed: _trials_to_success(jobs["one_pump", seed]) for seed in SEEDS}
+    found = {seed: jobs["one_pump", seed]["trials_to_success"] for seed in SEEDS}
     assert all(k is not None and k <= 2 for k in found.values()), found
 
 
@@ -71,7 +66,7 @@ def test_drag_two_pump_stalls_without_adjustment(jobs):
     """§6.2: on the drag robot pure model-based learning stalls: no success, a stall found."""
     for seed in SEEDS:
         summary = jobs["drag_none", seed]
-        assert _trials_to_success(summary) is None, (seed, summary["trials"])
+        assert summary["trials_to_success"] is None, (seed, summary["trials"])
         assert any(t["stalled"] for t in summary["trials"]), (seed, summary["trials"])
 
 
@@ -79,7 +74,7 @@ def test_delta_theta_rescues_the_drag_stall_by_trial_5(jobs):
     """§6.2: shifting the final angle (Δθ) after the stall succeeds by trial 5."""
     for seed in SEEDS:
         summary = jobs["drag_delta_theta", seed]
-        k = _trials_to_success(summary)
+        k = summary["trials_to_success"]
         assert k is not None and k <= 5, (seed, summary["trials"])
         assert any(t["delta_theta"] != 0.0 for t in summary["trials"][:k]), summary["trials"]
 
@@ -91,5 +86,5 @@ def test_one_job_per_model_keeps_the_papers_statements(model, by_trial):
     §6.1; the nonparametric model more slowly, Figure 6, within the default 8 trials)."""
     summary = _job((f"model={model}", "demo=one_pump", "adjust=delta_theta"), SEEDS[0])
     assert summary["trials"][0]["max_height"] < 0.5
-    k = _trials_to_success(summary)
+    k = summary["trials_to_success"]
     assert k is not None and k <= by_trial, summary["trials"]

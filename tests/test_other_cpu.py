@@ -9,19 +9,15 @@ import sys
 from pathlib import Path
 
 import pytest
-from numpy._core._multiarray_umath import __cpu_features__
+
+from pipeline.machine import simd_group
 
 LAUNCHER = Path(__file__).with_name("other_cpu.py")
-PROBE = """
-import json, threadpoolctl
-from numpy._core._multiarray_umath import __cpu_features__ as features
-kernels = [i.get("architecture") for i in threadpoolctl.threadpool_info()]
-print(json.dumps({"features": features, "kernels": kernels}))
-"""
+PROBE = "import json; from pipeline.machine import machine; print(json.dumps(machine()))"
 
 
 def _probe(command: list[str]) -> dict:
-    """numpy's enabled CPU features and OpenBLAS's kernels in a fresh interpreter."""
+    """The machine's facts (`pipeline.machine`) as a fresh interpreter sees them."""
     done = subprocess.run(command + [sys.executable, "-c", PROBE], capture_output=True,
                           text=True, check=True, timeout=120)
     return json.loads(done.stdout.splitlines()[-1])
@@ -30,11 +26,10 @@ def _probe(command: list[str]) -> dict:
 def test_the_newest_dispatch_group_and_the_blas_kernel_change():
     """Under the launcher numpy no longer dispatches to this machine's newest group, and
     OpenBLAS runs another kernel, so the suite's second pass really computes differently."""
-    newest = next((group for group in ("X86_V4", "X86_V3") if __cpu_features__.get(group)), None)
-    if newest is None:
+    if simd_group() not in ("X86_V4", "X86_V3"):
         pytest.skip("this CPU has no AVX2: numpy dispatches to nothing newer to take away")
     native = _probe([])
     other = _probe([sys.executable, str(LAUNCHER)])
-    assert native["features"][newest] and not other["features"][newest]
+    assert native["simd"] == simd_group() and other["simd"] != native["simd"]
     if "OPENBLAS_CORETYPE" not in os.environ:  # a machine that sets it keeps its own kernel
-        assert set(other["kernels"]).isdisjoint(native["kernels"])
+        assert set(other["blas"]).isdisjoint(native["blas"])

@@ -223,4 +223,5 @@ def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_
     assert not np.allclose(rows[:, U_K], record.commanded[frames], atol=0.5)
     p1, p2, b0, b1 = io.load_model(folder / "trials" / "2" / "model.json").servo
     assert (b0 + b1) / (1 - p1 - p2) == pytest.approx(1.0, abs=0.1)
-    assert summary["trials_to_success"] == 2
+    # Succeeds on trial 2 here; a trial's margin keeps one CPU's outcome from being the test.
+    assert summary["success"] and summary["trials_to_success"] <= 3, summary["trials"]

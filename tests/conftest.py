@@ -20,8 +20,6 @@ from pipeline.pause import PAUSE_ENV
 # left in the shell would hold every in-process job of the suite at its pause point.
 os.environ.pop(PAUSE_ENV, None)
 
-CAPTURE = (0.5, 3.0)  # the paper's capture region (§5): 0.5 rad, 3 rad/s
-
 
 def write_csv(path: Path, t, theta, x) -> Path:
     """A recording in the documented format: header t,theta,x; s, rad, m."""

@@ -21,8 +21,8 @@ stages:
       - pipeline/steps.py
       - pipeline/io.py
       - pipeline/config.py
-      - pipeline/vocabulary.py
-      - pipeline/task.py
+      - stages/vocabulary.py
+      - stages/task.py
       - stages/ingest/demonstrator.py
       - stages/execute/world.py
     params:
@@ -42,8 +42,8 @@ stages:
       - pipeline/steps.py
       - pipeline/io.py
       - pipeline/config.py
-      - pipeline/vocabulary.py
-      - pipeline/task.py
+      - stages/vocabulary.py
+      - stages/task.py
       - stages/ingest/__init__.py
       - stages/execute/world.py
       - outputs/demo
@@ -70,8 +70,8 @@ stages:
         - pipeline/steps.py
         - pipeline/io.py
         - pipeline/config.py
-        - pipeline/vocabulary.py
-        - pipeline/task.py
+        - stages/vocabulary.py
+        - stages/task.py
         - stages/fit
         - stages/ingest/__init__.py
         - outputs/ingest/balancing.npz
@@ -108,8 +108,8 @@ stages:
         - pipeline/steps.py
         - pipeline/io.py
         - pipeline/config.py
-        - pipeline/vocabulary.py
-        - pipeline/task.py
+        - stages/vocabulary.py
+        - stages/task.py
         - stages/plan
         - stages/fit
         - stages/execute/world.py
@@ -134,8 +134,8 @@ stages:
         - pipeline/steps.py
         - pipeline/io.py
         - pipeline/config.py
-        - pipeline/vocabulary.py
-        - pipeline/task.py
+        - stages/vocabulary.py
+        - stages/task.py
         - stages/execute
         - outputs/trials/${item.prev}/learner.json
         - outputs/trials/${key}/plan.npz
@@ -158,8 +158,8 @@ stages:
         - pipeline/steps.py
         - pipeline/io.py
         - pipeline/config.py
-        - pipeline/vocabulary.py
-        - pipeline/task.py
+        - stages/vocabulary.py
+        - stages/task.py
         - stages/evaluate
         - stages/fit
         - stages/plan  # adjust=auto plans the trial again for each candidate
@@ -198,8 +198,8 @@ stages:
       - pipeline/steps.py
       - pipeline/io.py
       - pipeline/config.py
-      - pipeline/vocabulary.py
-      - pipeline/task.py
+      - stages/vocabulary.py
+      - stages/task.py
       - pipeline/job.py
       - pipeline/figures.py
       - pipeline/tracking.py

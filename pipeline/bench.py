@@ -38,7 +38,7 @@ import numpy as np
 
 from pipeline.config import PROJECT_ROOT, Config, compose, project_commit
 from pipeline.machine import describe, machine
-from pipeline.vocabulary import (
+from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
     Demonstration,

@@ -37,7 +37,7 @@ from pipeline.steps import (
     ingest,
     rng_for,
 )
-from pipeline.vocabulary import Plan
+from stages.vocabulary import Plan
 
 CEM_SEED = 3  # stream of the seed for the candidates' draws (steps: 1 demonstration, 2 trials)
 

@@ -15,7 +15,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pipeline.vocabulary import LWR_INPUTS, SLOWEST_C, TASK_PARAMETERS, InputError
+from omegaconf import MISSING
+
+from stages.execute.robot import RobotSettings
+from stages.vocabulary import LWR_INPUTS, SLOWEST_C, TASK_PARAMETERS, InputError
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
 
@@ -87,106 +90,6 @@ def _one_of(name: str, value: str, options: tuple[str, ...]) -> None:
     """Reject a value outside a fixed set of options."""
     if value not in options:
         raise InputError(f"config {name} = {value!r}: expected one of {', '.join(options)}")
-
-
-@dataclass
-class HandConfig:
-    mass_kg: float = 1.5
-    workspace_m: float | None = 0.5  # null: a model's slider range (robot.path)
-    accel_limit_m_s2: float | None = 30.0  # null: from a model's force limits (robot.path)
-
-
-@dataclass
-class ServoConfig:
-    kp: float = 1500.0
-    kv: float = 70.0
-    lag_s: float = 0.015
-    force_limit_n: float | None = None
-
-
-@dataclass
-class PendulumConfig:
-    rod_length_m: float = 0.31
-    rod_mass_kg: float = 0.05
-    tip_mass_kg: float = 0.10
-    tip_radius_m: float = 0.02
-    damping_nms: float = 0.003
-    frictionloss_nm: float = 0.004
-    air_density_kg_m3: float = 0.0
-
-    @property
-    def effective_length_m(self) -> float:
-        """Length of the equivalent point-mass pendulum, I / (m l_c) about the hinge."""
-        rod, tip, length = self.rod_mass_kg, self.tip_mass_kg, self.rod_length_m
-        inertia = rod * length**2 / 3 + tip * length**2
-        return inertia / (rod * length / 2 + tip * length)
-
-
-@dataclass
-class VisionConfig:
-    delay_s: float = 0.12
-    angle_noise_rad: float = 0.01
-    position_noise_m: float = 0.003
-    predict_forward: bool = True
-
-
-@dataclass
-class EstimatorConfig:
-    length_m: float | None = 0.29  # null: the model's pendulum, I / (m l_c)
-    calibrate_length: bool = True  # from trial 2 on, g dt / a2 of Eq. 1 fitted to the trials
-    calibrate_tolerance: float = 0.05  # ... where it is this far (relative) from length_m
-    accel_noise: float = 4.0
-    angular_accel_noise: float = 4.0
-    hand_from: str = "encoders"
-
-    def __post_init__(self) -> None:
-        _one_of("robot.estimator.hand_from", self.hand_from, ("encoders", "commands"))
-        if not 0.0 <= self.calibrate_tolerance < 1.0:
-            raise InputError(f"config robot.estimator.calibrate_tolerance = "
-                             f"{self.calibrate_tolerance!r}: expected a fraction in [0, 1)")
-
-
-@dataclass
-class RobotConfig:
-    name: str = "default"
-    path: str | None = None  # a MuJoCo model of the user's instead of the built one
-    slider: str = "slider"  # in that model: the hand's slide joint,
-    hinge: str = "hinge"  # the pendulum's hinge,
-    actuator: str | None = None  # and the slider's actuator (null: the only one on it)
-    physics_hz: int = 600
-    hand: HandConfig = field(default_factory=HandConfig)
-    servo: ServoConfig = field(default_factory=ServoConfig)
-    pendulum: PendulumConfig = field(default_factory=PendulumConfig)
-    vision: VisionConfig = field(default_factory=VisionConfig)
-    estimator: EstimatorConfig = field(default_factory=EstimatorConfig)
-
-    def __post_init__(self) -> None:
-        if self.physics_hz <= 0 or self.physics_hz % 60:
-            raise InputError(
-                f"config robot.physics_hz = {self.physics_hz!r}: expected a positive multiple of 60"
-            )
-        _positive("robot.hand.mass_kg", self.hand.mass_kg)
-        for name in ("workspace_m", "accel_limit_m_s2"):
-            value = getattr(self.hand, name)
-            if value is None and not self.path:
-                raise InputError(f"config robot.hand.{name} = None: expected a value > 0 (null, "
-                                 "the model's own, needs a model file robot.path)")
-            if value is not None:
-                _positive(f"robot.hand.{name}", value)
-        for name in ("kp", "kv"):
-            _positive(f"robot.servo.{name}", getattr(self.servo, name))
-        _non_negative("robot.servo.lag_s", self.servo.lag_s)
-        if self.servo.force_limit_n is not None:
-            _positive("robot.servo.force_limit_n", self.servo.force_limit_n)
-        for name in ("rod_length_m", "rod_mass_kg", "tip_radius_m"):
-            _positive(f"robot.pendulum.{name}", getattr(self.pendulum, name))
-        for name in ("tip_mass_kg", "damping_nms", "frictionloss_nm", "air_density_kg_m3"):
-            _non_negative(f"robot.pendulum.{name}", getattr(self.pendulum, name))
-        for name in ("delay_s", "angle_noise_rad", "position_noise_m"):
-            _non_negative(f"robot.vision.{name}", getattr(self.vision, name))
-        for name in ("length_m", "accel_noise", "angular_accel_noise"):
-            if getattr(self.estimator, name) is not None:
-                _positive(f"robot.estimator.{name}", getattr(self.estimator, name))
 
 
 @dataclass
@@ -486,7 +389,7 @@ class Config:
     """The whole experiment (the composed `conf/config.yaml`)."""
 
     seed: int = 0
-    robot: RobotConfig = field(default_factory=RobotConfig)
+    robot: RobotSettings = MISSING
     demo: DemoConfig = field(default_factory=DemoConfig)
     model: ModelConfig = field(default_factory=ModelConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)

@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 UNROLLED_TRIALS = 8  # trial stages in dvc.yaml; trials.max may not exceed it
 OUTPUTS = Path("outputs")

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline.vocabulary import FRAME_DT, THETA, X
+from stages.vocabulary import FRAME_DT, THETA, X
 
 DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8, "zorder": 4}
 IMITATION_STYLE = {"color": "0.35", "linestyle": "--", "linewidth": 1.6, "zorder": 3}

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from pipeline.vocabulary import (
+from stages.vocabulary import (
     BalancePolicy,
     Demonstration,
     Evaluation,

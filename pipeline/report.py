@@ -33,7 +33,7 @@ from pathlib import Path
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, project_commit
 from pipeline.errors import exit_on_input_error
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 CHOICES = ("robot.name", "demo.name", "model.kind", "adjust.strategy")
 IGNORED = ("seed", "tracking.")  # not part of a configuration

@@ -48,7 +48,7 @@ from pipeline.config import (
 )
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
 CEM = "cem"

@@ -51,7 +51,7 @@ def main(cfg: DictConfig) -> float:
     """
     from hydra.core.hydra_config import HydraConfig
 
-    from pipeline.vocabulary import InputError
+    from stages.vocabulary import InputError
 
     job_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
@@ -88,7 +88,7 @@ def preflight(argv: list[str]) -> None:
 
     from pipeline.config import compose
     from pipeline.steps import check_user_files
-    from pipeline.vocabulary import InputError
+    from stages.vocabulary import InputError
 
     given = [a for a in argv if "=" in a and not a.startswith("-")
              and not a.lstrip("+~").startswith("hydra")]

@@ -22,7 +22,7 @@ import numpy as np
 from pipeline import io
 from pipeline.config import PROJECT_ROOT, Config, code_digest
 from pipeline.pause import pause_point
-from pipeline.vocabulary import (
+from stages.vocabulary import (
     FRAME_DT,
     BalanceData,
     BalancePolicy,
@@ -224,7 +224,7 @@ def estimator_length(config: Config, rows) -> float:
     pendulum put the estimated velocity at the catch 0.5-1 rad/s low, and the catch ran the
     hand into its workspace limit; Eq. 1 fitted to trial 1 gave 0.334 m.
     """
-    from pipeline.vocabulary import GRAVITY
+    from stages.vocabulary import GRAVITY
     from stages.fit import fit_parametric
 
     designed = robot_pendulum_length(config)
@@ -264,7 +264,7 @@ def local_model_settings(config: Config):
 
 def reward_weights(config: Config):
     """The Eq. 6 weights of the planner config (the plan's objective and the reported cost)."""
-    from pipeline.task import Eq6Weights
+    from stages.task import Eq6Weights
 
     p = config.planner
     return Eq6Weights(state=np.array(p.weights.as_list()), control=p.control_weight,

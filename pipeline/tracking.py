@@ -37,7 +37,7 @@ from pipeline import io
 from pipeline.config import job_name, project_commit
 from pipeline.errors import signals_deferred
 from pipeline.pause import pause_point
-from pipeline.vocabulary import FRAME_DT, THETA, InputError, X
+from stages.vocabulary import FRAME_DT, THETA, InputError, X
 
 if TYPE_CHECKING:
     from mlflow.entities import Run

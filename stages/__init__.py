@@ -1,4 +1,4 @@
 """The paper's stages, each a plain function from typed inputs to typed outputs.
 
-Stages never import Hydra, MLflow or Rerun: they see dataclasses from `pipeline.vocabulary`.
+Stages never import Hydra, MLflow or Rerun: they see dataclasses from `stages.vocabulary`.
 """

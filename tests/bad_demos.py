@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pipeline.vocabulary import FRAME_DT
+from stages.vocabulary import FRAME_DT
 
 
 def rows(t, theta, x) -> list[str]:

@@ -35,7 +35,7 @@ from pipeline import io
 from pipeline.config import PROJECT_ROOT, compose
 from pipeline.run import preflight
 from pipeline.steps import demonstrate
-from pipeline.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT, InputError
 from stages.ingest import ingest_balancing, ingest_demonstration, read_recording
 
 # Which config field names a user's file, and the malformed files for it.

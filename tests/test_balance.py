@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pipeline.steps import robot_pendulum_length
-from pipeline.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
+from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
 from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing

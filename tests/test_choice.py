@@ -7,7 +7,7 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.steps import START, adjust_settings, planner_settings, reward_weights
-from pipeline.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
+from stages.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
 from stages.evaluate.choice import choose_parameter, explained, on_phase
 from stages.plan import adjusted_target, plan_swing_up
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from pipeline.config import Config, compose, validate
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 
 def test_default_config_composes_and_validates():

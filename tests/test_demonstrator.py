@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from pipeline.task import capture_depth, in_capture_region
-from pipeline.vocabulary import InputError
+from stages.task import capture_depth, in_capture_region
+from stages.vocabulary import InputError
 from stages.ingest.demonstrator import (
     CAPTURE_MARGIN,
     count_half_swings,

@@ -7,7 +7,7 @@ import pytest
 from filterpy.kalman import ExtendedKalmanFilter
 from scipy.linalg import block_diag
 
-from pipeline.vocabulary import FRAME_DT
+from stages.vocabulary import FRAME_DT
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator, ideal_propagate
 
 # Floating-point results: `make test` runs this module again as on another CPU.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
+from stages.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
 from stages.evaluate import (
     AdjustSettings,
     ParameterChoice,

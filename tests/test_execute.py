@@ -9,7 +9,7 @@ import pytest
 
 from pipeline import io
 from pipeline.steps import TRIAL_SEED, rng_for, trial_dir
-from pipeline.vocabulary import FRAME_DT
+from stages.vocabulary import FRAME_DT
 from stages.evaluate import balanced_seconds
 from stages.execute import ExecutionSettings, execute
 from stages.execute.world import build_world

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression, tune_bandwidths
 
 # Floating-point results: `make test` runs this module again as on another CPU.

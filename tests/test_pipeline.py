@@ -187,7 +187,7 @@ def test_auto_records_the_parameter_it_chose(tmp_path):
     from mlflow.tracking import MlflowClient
 
     from pipeline.report import job_at, write_report
-    from pipeline.vocabulary import TASK_PARAMETERS
+    from stages.vocabulary import TASK_PARAMETERS
 
     uri = f"sqlite:///{tmp_path}/mlflow.db"
     config = compose(["seed=0", "robot=drag", "demo=two_pump", "model=parametric", "adjust=auto",

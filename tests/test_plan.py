@@ -9,8 +9,8 @@ import pytest
 from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline.steps import planner_settings
-from pipeline.task import in_capture_region
-from pipeline.vocabulary import FRAME_DT, BalancePolicy, TaskModel
+from stages.task import in_capture_region
+from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 from stages.fit import balance_gain, catch_hand_response
 from stages.plan import (
     adjusted_target,

@@ -10,7 +10,7 @@ from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline import io
 from pipeline.steps import local_model_settings, planner_settings
-from pipeline.vocabulary import BalancePolicy, TaskModel
+from stages.vocabulary import BalancePolicy, TaskModel
 from stages.fit import balance_gain, catch_hand_response, fit_nonparametric
 from stages.plan import (
     DataSupport,

@@ -7,7 +7,7 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.steps import demo_length_ratio, ingest_swing_up
-from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 from stages.ingest import froude_rescaled
 
 # Floating-point results: `make test` runs this module again as on another CPU.

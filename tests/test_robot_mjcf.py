@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pipeline.config import PROJECT_ROOT, compose
-from pipeline.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT, InputError
 from stages.execute import ExecutionSettings, execute
 from stages.execute.world import build_world, robot_mjcf
 

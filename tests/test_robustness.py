@@ -12,7 +12,7 @@ import pytest
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import compose_robustness
 from pipeline.robustness import CEM, LARGE, apply_plant, draw_plants, learner_configs, main
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 
 def test_plants_are_deterministic_inside_their_ranges_and_nested():

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
 from pipeline.steps import TRIAL_SEED, ingest_balance, planner_settings, rng_for
-from pipeline.vocabulary import FRAME_DT, BalancePolicy, TaskModel
+from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 from stages.execute import braking_envelope, execute
 from stages.fit import fit_balance
 from stages.plan import adjusted_target, plan_swing_up

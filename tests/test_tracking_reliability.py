@@ -31,7 +31,7 @@ import yaml
 
 from pipeline.config import PROJECT_ROOT, compose
 from pipeline.pause import PAUSE_ENV
-from pipeline.vocabulary import InputError
+from stages.vocabulary import InputError
 
 MLFLOW = Path(sys.executable).with_name("mlflow")
 SERVER_START_S = 120

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from pipeline.task import Eq6Weights, height_fraction, wrap_angle
-from pipeline.vocabulary import (
+from stages.task import Eq6Weights, height_fraction, wrap_angle
+from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
     SLOWEST_C,

@@ -23,8 +23,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pipeline.task import Eq6Weights
-from pipeline.vocabulary import Plan, TaskModel, TrialRecord, task_parameters
+from stages.task import Eq6Weights
+from stages.vocabulary import Plan, TaskModel, TrialRecord, task_parameters
 from stages.evaluate import AdjustSettings, ParameterChoice
 from stages.plan import rollout, theta_dot_model
 

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pipeline.config import RobotConfig
-from pipeline.task import in_capture_region
-from pipeline.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
+from stages.task import in_capture_region
+from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
+from stages.execute.robot import RobotSettings
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
 from stages.execute.world import World, build_world, pendulum_length
 
@@ -74,7 +74,7 @@ class HandServo(ABC):
     first-order lag: the hand does not follow commands exactly, the way a real arm does not.
     """
 
-    def __init__(self, world: World, robot: RobotConfig) -> None:
+    def __init__(self, world: World, robot: RobotSettings) -> None:
         """Reference starts at the hand's current position, at rest."""
         self.world = world
         self.kp, self.kv = robot.servo.kp, robot.servo.kv
@@ -133,7 +133,7 @@ def vision_timing(delay_steps: int, substeps: int) -> tuple[int, int]:
 class MassServo(HandServo):
     """The built robot's servo: PD plus feed-forward of the hand's own mass (not the load)."""
 
-    def __init__(self, world: World, robot: RobotConfig) -> None:
+    def __init__(self, world: World, robot: RobotSettings) -> None:
         """Gains and the hand's mass from the robot config."""
         self.mass = robot.hand.mass_kg  # before the control law is made (HandServo)
         super().__init__(world, robot)
@@ -160,7 +160,7 @@ class ModelServo(HandServo):
     errors itself around the reference; then the control giving that force (`Drive.control`).
     """
 
-    def __init__(self, world: World, robot: RobotConfig) -> None:
+    def __init__(self, world: World, robot: RobotSettings) -> None:
         """Gains from the robot config; the actuator's force law from the model."""
         super().__init__(world, robot)
         if world.drive.servo:
@@ -181,7 +181,7 @@ class ModelServo(HandServo):
 
 
 def execute(
-    robot: RobotConfig,
+    robot: RobotSettings,
     open_loop_accel: np.ndarray,
     balance: BalancePolicy | None,
     settings: ExecutionSettings,

@@ -22,7 +22,7 @@ import math
 import numpy as np
 from filterpy.common import Q_discrete_white_noise
 
-from pipeline.vocabulary import FRAME_DT, GRAVITY
+from stages.vocabulary import FRAME_DT, GRAVITY
 
 SUBSTEPS_PER_FRAME = 5  # 1/300 s: aligns with frame boundaries and with a 0.12 s delay
 

@@ -15,8 +15,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from pipeline.config import PROJECT_ROOT, RobotConfig
-from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.execute.robot import RobotSettings
+from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 
 SLIDER, HINGE, ACTUATOR = "slider", "hinge", "hand_force"  # the built model's names
 # Axes within this of perpendicular (cosine) count as perpendicular: about 0.06 degrees.
@@ -27,7 +27,7 @@ AXIS_TOLERANCE = 1e-3
 FORCE_SHARE = 0.5
 
 
-def robot_mjcf(robot: RobotConfig) -> str:
+def robot_mjcf(robot: RobotSettings) -> str:
     """MJCF of the robot built from the `robot` config.
 
     The hinge axis is -y so that positive theta tips the pendulum towards -x, which gives the
@@ -366,13 +366,12 @@ def _vector(v: np.ndarray) -> str:
     return "(" + " ".join(f"{c:.3g}" for c in v) + ")"
 
 
-def model_path(robot: RobotConfig) -> Path:
-    """The robot's MJCF file (`robot.path`), relative to the project root when not absolute."""
-    path = Path(robot.path)
-    return path if path.is_absolute() else PROJECT_ROOT / path
+def model_path(robot: RobotSettings) -> Path:
+    """The robot's MJCF file (`robot.path`; the pipeline makes a user's path absolute)."""
+    return Path(robot.path)
 
 
-def build_world(robot: RobotConfig) -> World:
+def build_world(robot: RobotSettings) -> World:
     """Compile the robot's MJCF into a World: the user's file (`robot.path`) or the one built
     from the config."""
     hand = robot.hand
@@ -389,7 +388,7 @@ def build_world(robot: RobotConfig) -> World:
                  hand.workspace_m, hand.accel_limit_m_s2)
 
 
-def pendulum_length(robot: RobotConfig, world: World | None = None) -> float:
+def pendulum_length(robot: RobotSettings, world: World | None = None) -> float:
     """The robot's pendulum as the project idealises it (§3, Eq. 1's l): the Kalman filter's
     `robot.estimator.length_m`, or the model's I / (m l_c) where that is null (from `world`,
     the robot's own, if given)."""

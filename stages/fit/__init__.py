@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from pipeline.vocabulary import (
+from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
     LWR_INPUTS,

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import make_smoothing_spline
 
-from pipeline.task import in_capture_region
-from pipeline.vocabulary import FRAME_DT, BalanceData, Demonstration, InputError
+from stages.task import in_capture_region
+from stages.vocabulary import FRAME_DT, BalanceData, Demonstration, InputError
 
 COLUMNS = ("t", "theta", "x")
 MIN_SWING_S = 0.3

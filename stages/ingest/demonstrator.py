@@ -14,8 +14,8 @@ import control
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from pipeline.task import capture_depth
-from pipeline.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.task import capture_depth
+from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 
 # The human's balance reward: the paper's Eq. 4 weights (its gains resemble the human's, §5).
 HUMAN_BALANCE_Q = np.diag([1200.0, 25.0, 125.0, 50.0])

@@ -21,8 +21,8 @@ from scipy.linalg.lapack import dtbtrs
 from scipy.optimize import least_squares
 from threadpoolctl import ThreadpoolController
 
-from pipeline.task import Eq6Weights, in_capture_region
-from pipeline.vocabulary import (
+from stages.task import Eq6Weights, in_capture_region
+from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
     SLOWEST_C,

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.vocabulary import THETA, THETA_DOT
+from stages.vocabulary import THETA, THETA_DOT
 
 
 def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:

@@ -224,8 +224,8 @@ def estimator_length(config: Config, rows) -> float:
     pendulum put the estimated velocity at the catch 0.5-1 rad/s low, and the catch ran the
     hand into its workspace limit; Eq. 1 fitted to trial 1 gave 0.334 m.
     """
-    from stages.vocabulary import GRAVITY
     from stages.fit import fit_parametric
+    from stages.vocabulary import GRAVITY
 
     designed = robot_pendulum_length(config)
     if len(rows) == 0 or not config.robot.estimator.calibrate_length:

@@ -23,10 +23,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from stages.task import Eq6Weights
-from stages.vocabulary import Plan, TaskModel, TrialRecord, task_parameters
 from stages.evaluate import AdjustSettings, ParameterChoice
 from stages.plan import rollout, theta_dot_model
+from stages.task import Eq6Weights
+from stages.vocabulary import Plan, TaskModel, TrialRecord, task_parameters
 
 # A plan of the failed trial's model for the given task parameters (the plan stage's).
 Replan = Callable[[dict[str, float]], Plan]

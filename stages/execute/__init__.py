@@ -18,11 +18,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
+from stages.execute.robot import RobotSettings
+from stages.execute.world import World, build_world, pendulum_length
 from stages.task import in_capture_region
 from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
-from stages.execute.robot import RobotSettings
-from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
-from stages.execute.world import World, build_world, pendulum_length
 
 # After the open-loop motion, if the balance controller has not taken over, the hand is
 # brought to rest at the centre by a critically damped reference (rad/s).

@@ -7,12 +7,12 @@ bound is written once; their values live in `conf/robot/*.yaml`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 from stages.bounds import FRACTION, NON_NEGATIVE, POSITIVE
 
 
-class HandSignal(str, Enum):
+class HandSignal(StrEnum):
     """Which hand motion drives a model: what the hand really did, or what it was told."""
 
     encoders = "encoders"

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from stages.ingest import smooth
 from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
@@ -27,7 +28,6 @@ from stages.vocabulary import (
     TaskModel,
     TrialRecord,
 )
-from stages.ingest import smooth
 
 if TYPE_CHECKING:
     from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression

@@ -6,6 +6,7 @@ defaults:
   - model: parametric
   - planner: default
   - adjust: delta_theta
+  - adjust/stall: default
   - tracking: sqlite
   - _self_
 

@@ -13,7 +13,7 @@ moves the mean to that of the `elites` best and the spread towards theirs. It st
 first success (the learner's criterion) or when the budget of trials is spent. What is not the
 swing-up's learning is the learner's, with the config's options: each generation's balance
 controller and the estimator's pendulum come from the trials so far as the learner's would
-(`pipeline.steps.balance_policy`, `estimator_length`: designed for the servo seen in them with
+(`pipeline.steps.fit.balance_policy`, `estimator_length`: designed for the servo seen in them with
 `balance.servo_model`, calibrated on them with `robot.estimator.calibrate_length`).
 """
 
@@ -25,18 +25,15 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline.config import Config
-from pipeline.steps import (
-    TRIAL_SEED,
-    balance_policy,
-    calibrated_robot,
-    demonstrate,
-    estimator_length,
-    evaluation_settings,
-    execution_settings,
-    ingest,
-    rng_for,
-)
+from pipeline.config import Config, plain
+from pipeline.steps.fit import balance_policy, estimator_length
+from pipeline.steps.layout import TRIAL_SEED, rng_for
+from pipeline.steps.sequence import DEMONSTRATE, INGEST
+from stages.evaluate import evaluate_trial
+from stages.execute import execute
+from stages.execute.world import build_world
+from stages.fit import ROW_COLUMNS, fit_servo, training_rows
+from stages.plan import adjusted_target, target_knots
 from stages.vocabulary import Plan
 
 CEM_SEED = 3  # stream of the seed for the candidates' draws (steps: 1 demonstration, 2 trials)
@@ -67,19 +64,14 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     Returns `trials_to_success` (None if no trial succeeded) and one entry per real trial:
     trial, generation, success, outcome, max_height, cost.
     """
-    from stages.evaluate import evaluate_trial
-    from stages.execute import execute
-    from stages.execute.world import build_world
-    from stages.fit import ROW_COLUMNS, fit_servo, training_rows
-    from stages.plan import adjusted_target, target_knots
-
     job = Path(job)
-    ingest(config, job, *demonstrate(config, job))
+    DEMONSTRATE.run(config, job)  # the learner's own first steps, from the one sequence
+    INGEST.run(config, job)
     target = adjusted_target(io.load_demonstration(job / "ingest" / "demonstration.npz"),
                              0.0, 0.0)
     basis, mean = target_knots(target, config.planner.knot_spacing_frames)
-    world = build_world(config.robot)
-    run, judge = execution_settings(config), evaluation_settings(config)
+    world = build_world(settings.robot(config))
+    run, judge = settings.execution(config), settings.evaluation(config)
     records, rows = [], np.empty((0, len(ROW_COLUMNS)))
     limit = world.accel_limit  # the robot's (a user's model gives its own)
     rng = rng_for(config, CEM_SEED)
@@ -88,10 +80,10 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     generation = 0
     while len(trials) < settings.trials:
         generation += 1
-        # The learner's balance primitive and perception, from the trials so far (as steps.fit).
+        # The learner's balance primitive and perception, from the trials so far (as its fit).
         servo = fit_servo(records) if config.balance.servo_model and records else None
         balance = balance_policy(config, job, servo)
-        robot = calibrated_robot(config, estimator_length(config, rows))
+        robot = settings.robot(config, estimator_length(config, rows))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:
             draws[0] = mean  # the demonstration's knots: the imitation in knot form
@@ -123,4 +115,4 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
 def _row_hand(config: Config) -> str:
     """The u of the baseline's rows (they only calibrate the estimator's length: no task
     model, so auto has nothing to choose for and keeps the paper's commands)."""
-    return "encoders" if config.model.hand_from == "encoders" else "commands"
+    return "encoders" if plain(config.model.hand_from) == "encoders" else "commands"

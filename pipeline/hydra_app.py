@@ -5,7 +5,11 @@ from __future__ import annotations
 from typing import Any
 
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
+
+from pipeline.config import TrackingConfig, validate
+from pipeline.errors import exit_on_input_error
+from pipeline.job import tracking_uri
 
 
 class CreateTrackingStore(Callback):
@@ -18,21 +22,16 @@ class CreateTrackingStore(Callback):
 
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         """Validate the base config's tracking settings and create its tracking store."""
-        from omegaconf import OmegaConf
-
-        from pipeline.config import TrackingConfig, validate
-        from pipeline.errors import exit_on_input_error
-        from pipeline.job import tracking_uri
 
         @exit_on_input_error
         def create() -> None:
-            # Only the tracking node: the rest may need a sweep's values (a swept robot.path)
-            # and is checked per job (and by pipeline.run's preflight). The hydra node is left
-            # out unresolved: at multirun start `hydra.job.num` is unset.
+            """Only the tracking node: the rest may need a sweep's values (a swept robot.path)
+            and is checked per job (and by pipeline.run's preflight). The hydra node is left
+            out unresolved: at multirun start `hydra.job.num` is unset."""
             raw = OmegaConf.to_container(config, resolve=False)
             tracking = validate(raw.get("tracking") or {}, TrackingConfig, "tracking")
             if tracking.enabled:
-                from pipeline.tracking import ensure_store
+                from pipeline.tracking import ensure_store  # MLflow: seconds, only if tracked
 
                 uri, artifacts = tracking_uri(tracking)
                 ensure_store(uri, tracking.experiment, artifacts)

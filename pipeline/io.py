@@ -9,6 +9,7 @@ import contextlib
 import dataclasses
 import json
 import os
+import shutil
 import tempfile
 import zipfile
 import zlib
@@ -18,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from pipeline.errors import signals_deferred
 from stages.vocabulary import (
     BalancePolicy,
     Demonstration,
@@ -52,20 +54,33 @@ def atomic_output(path: Path) -> Iterator[Path]:
 
 
 @contextlib.contextmanager
-def replaced_folder(folder: Path) -> Iterator[Path]:
-    """Yield a staging folder beside `folder`; on success it replaces `folder` whole."""
-    import shutil
+def replaced_folder(folder: Path, whole: bool = True) -> Iterator[Path]:
+    """Yield a staging folder beside `folder`; on success its contents replace `folder`'s:
+    the whole folder, or with `whole=False` item by item, other items of `folder` kept.
 
+    Moving into place and removing the staging folder hold SIGINT and SIGTERM back, so a second
+    Ctrl-C cannot leave a half-moved folder or a stray staging folder.
+    """
     folder = Path(folder)
     folder.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.staging."))
     try:
         yield staging
-        if folder.exists():
-            shutil.rmtree(folder)
-        staging.replace(folder)
+        with signals_deferred():
+            if whole:
+                if folder.exists():
+                    shutil.rmtree(folder)
+                staging.replace(folder)
+            else:
+                folder.mkdir(parents=True, exist_ok=True)
+                for item in staging.iterdir():
+                    target = folder / item.name
+                    if target.is_dir():
+                        shutil.rmtree(target)
+                    item.replace(target)
     finally:
-        shutil.rmtree(staging, ignore_errors=True)
+        with signals_deferred():
+            shutil.rmtree(staging, ignore_errors=True)
 
 
 def atomic_write(path: Path, write) -> None:

@@ -5,25 +5,25 @@ directly. Outputs are built in a staging folder and moved into place only when c
 failed or interrupted job (SIGINT, SIGTERM) leaves nothing half-written. The tracking store is
 checked before any trial runs (an unreachable server stops the job in seconds), and a job whose
 config already has a FINISHED MLflow parent run from the same code is skipped
-(`tracking.skip_finished`; `pipeline.config.code_digest`). MLflow
-runs are written only after the trials, so a job interrupted mid-trial leaves no run at all; one
-interrupted while logging leaves its runs KILLED.
+(`tracking.skip_finished`; `pipeline.project.code_digest`). MLflow runs are written only after
+the trials, so a job interrupted mid-trial leaves no run at all; one interrupted while logging
+leaves its runs KILLED.
 """
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from pathlib import Path
 
-from pipeline.config import PROJECT_ROOT, Config, TrackingConfig, code_digest
-from pipeline.errors import interruptible, signals_deferred
-from pipeline.steps import run_trials
+from pipeline import figures, io
+from pipeline.config import Config, TrackingConfig
+from pipeline.errors import interruptible
+from pipeline.project import PROJECT_ROOT, code_digest
+from pipeline.steps.sequence import run_trials
 
 
 def tracking_uri(tracking: TrackingConfig) -> tuple[str, str | None]:
     """The MLflow tracking URI and artifact root for these tracking settings."""
-    from pipeline.tracking import default_store
+    from pipeline.tracking import default_store  # MLflow's import costs seconds: only if tracked
 
     if tracking.uri:
         return tracking.uri, None
@@ -34,7 +34,7 @@ def open_store(config: Config) -> str | None:
     """Check (server) or create the tracking store; a skip line if this config already finished."""
     if not config.tracking.enabled:
         return None
-    from pipeline import tracking
+    from pipeline import tracking  # MLflow's import costs seconds: only if tracked
 
     uri, artifacts = tracking_uri(config.tracking)
     tracking.ensure_store(uri, config.tracking.experiment, artifacts)
@@ -54,16 +54,13 @@ def report(config: Config, job: Path, n_trials: int, job_dir: Path | None = None
     The MLflow runs are skipped, with one line saying where the earlier ones are, when this
     config already finished (the DVC `report` stage re-runs on every `dvc repro`).
     """
-    from pipeline import figures
-    from pipeline.io import read_json
-
-    summary = read_json(job / "summary.json")
+    summary = io.read_json(job / "summary.json")
     ran = [t["trial"] for t in summary["trials"]]
     figures.write_figures(job, ran)
     figures.write_plot_data(job, ran)
     if not config.tracking.enabled:
         return
-    from pipeline import tracking
+    from pipeline import tracking  # MLflow's and Rerun's imports cost seconds: only if tracked
 
     rrd = tracking.write_recordings(job, ran) if config.tracking.rerun else None
     skip = open_store(config)  # again: the server may have gone since the trials started
@@ -85,24 +82,8 @@ def run_job(config: Config, job_dir: Path) -> dict | None:
         if skip:
             print(skip)
             return None
-        job_dir.parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(dir=job_dir.parent, prefix=f".{job_dir.name}.staging."))
-        try:
+        # Hydra's own files (.hydra/, run.log) are already in job_dir: merge, do not replace.
+        with io.replaced_folder(job_dir, whole=False) as staging:
             summary = run_trials(config, staging)
             report(config, staging, config.trials.max, job_dir)
-            with signals_deferred():
-                _move_into_place(staging, job_dir)
-        finally:
-            with signals_deferred():  # a second Ctrl-C must not cut the clean-up short
-                shutil.rmtree(staging, ignore_errors=True)
     return summary
-
-
-def _move_into_place(staging: Path, job_dir: Path) -> None:
-    """Move every item of the staging folder into `job_dir`, replacing what is there."""
-    job_dir.mkdir(parents=True, exist_ok=True)
-    for item in staging.iterdir():
-        target = job_dir / item.name
-        if target.is_dir():
-            shutil.rmtree(target)
-        item.replace(target)

@@ -7,14 +7,21 @@
 
 from __future__ import annotations
 
+import shutil
+import sys
 from pathlib import Path
 
 import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
 from omegaconf import DictConfig
 
-from pipeline.config import validate
+from pipeline.config import compose, validate
 from pipeline.errors import Interrupted, exit_on_input_error, exit_on_interrupt
 from pipeline.job import run_job
+from pipeline.steps.demonstrate import check_user_files
+from stages.vocabulary import InputError
 
 
 def _discard_if_empty(job_dir: Path) -> None:
@@ -23,8 +30,6 @@ def _discard_if_empty(job_dir: Path) -> None:
     Hydra also created the folders between the working directory's top output folder and the
     job (`outputs/runs/`): those go too while they are empty, the top folder itself stays.
     """
-    import shutil
-
     if not (job_dir.is_dir()
             and all(p.name in (".hydra", "run.log") for p in job_dir.iterdir())):
         return
@@ -49,10 +54,6 @@ def main(cfg: DictConfig) -> float:
     A job refused (bad input, unreachable server), interrupted or skipped as already finished
     leaves no job folder.
     """
-    from hydra.core.hydra_config import HydraConfig
-
-    from stages.vocabulary import InputError
-
     job_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         config = validate(cfg)
@@ -83,13 +84,6 @@ def preflight(argv: list[str]) -> None:
     that need the rest of the config run in the job). Overrides of Hydra's own settings
     (hydra.*, hydra/...) are left to Hydra.
     """
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
-
-    from pipeline.config import compose
-    from pipeline.steps import check_user_files
-    from stages.vocabulary import InputError
-
     given = [a for a in argv if "=" in a and not a.startswith("-")
              and not a.lstrip("+~").startswith("hydra")]
     try:
@@ -120,7 +114,5 @@ def preflight(argv: list[str]) -> None:
 
 
 if __name__ == "__main__":
-    import sys
-
     preflight(sys.argv[1:])
     main()

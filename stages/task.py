@@ -77,3 +77,7 @@ class Eq6Weights:
         """Eq. 6: sum_k (x_k - x^d_k)^T W (x_k - x^d_k) + R u_k^2, plus the transition term."""
         residuals = self.residuals(states, accel, target)
         return float(residuals @ residuals)
+
+
+# Every swing-up starts hanging at rest, the hand centred: (theta, theta_dot, x, x_dot).
+START = np.array([-np.pi, 0.0, 0.0, 0.0])

@@ -51,7 +51,7 @@ def capture(config) -> tuple[float, float]:
 @pytest.fixture(scope="session")
 def demo_files(config, tmp_path_factory) -> tuple[Path, Path]:
     """The synthetic demonstrator's swing-up and balancing recordings, as the pipeline writes."""
-    from pipeline.steps import demonstrate
+    from pipeline.steps.demonstrate import demonstrate
 
     return demonstrate(config, tmp_path_factory.mktemp("demo"))
 
@@ -60,10 +60,10 @@ def demo_files(config, tmp_path_factory) -> tuple[Path, Path]:
 def demo(config, demo_files, tmp_path_factory):
     """The synthetic one-pump demonstration ingested as the pipeline ingests it."""
     from pipeline import io
-    from pipeline.steps import ingest
+    from pipeline.steps.ingest import ingest
 
-    folder = tmp_path_factory.mktemp("ingest")
-    ingest(config, folder, *demo_files)
+    folder = demo_files[0].parent.parent  # the job folder the demonstration files are in
+    ingest(config, folder)
     return io.load_demonstration(folder / "ingest" / "demonstration.npz")
 
 
@@ -89,7 +89,7 @@ def clean_recording(config, capture):
 @pytest.fixture(scope="session")
 def job(config, tmp_path_factory) -> tuple[Path, dict]:
     """One full trial loop (demonstrate, ingest, fit, plan, execute, evaluate) for seed 0."""
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     folder = tmp_path_factory.mktemp("job")
     summary = run_trials(config, folder)

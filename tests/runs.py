@@ -16,7 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from pipeline.config import PROJECT_ROOT
+from pipeline.project import PROJECT_ROOT
 
 # The entries of summary.json that may differ between runs of one experiment, and only these:
 # the tracking settings say where results are logged (the trial loop never reads them) and the

@@ -32,11 +32,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pipeline import io
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
+from pipeline.project import PROJECT_ROOT
 from pipeline.run import preflight
-from pipeline.steps import demonstrate
-from stages.vocabulary import FRAME_DT, InputError
+from pipeline.steps.demonstrate import demonstrate
 from stages.ingest import ingest_balancing, ingest_demonstration, read_recording
+from stages.vocabulary import FRAME_DT, InputError
 
 # Which config field names a user's file, and the malformed files for it.
 FILE_FIELDS = {"path": SWING_UP_CASES, "balance_path": BALANCING_CASES}

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.steps import robot_pendulum_length
-from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
+from pipeline.settings import robot_pendulum_length
 from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
+from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics
@@ -53,7 +53,7 @@ def test_balance_system_has_eq3_as_theta_dot_row():
 
 def _balancing_data(config, tmp_path, csv_writer, noise: bool = True):
     """30 s of the synthetic human balancing the robot's pendulum, through the CSV reader."""
-    from pipeline.steps import DEMO_SEED, rng_for
+    from pipeline.steps.layout import DEMO_SEED, rng_for
 
     human = config.demo.demonstrator
     rec = demonstrate_balancing(
@@ -131,7 +131,7 @@ def calibrated_job(tmp_path_factory):
     """The default job, seed 0, with the estimator's length calibrated whatever it comes out
     (no tolerance)."""
     from pipeline.config import compose
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     config = compose(["seed=0", "tracking=off", "robot.estimator.calibrate_tolerance=0"])
     folder = tmp_path_factory.mktemp("calibrated")
@@ -194,7 +194,7 @@ def test_the_estimator_is_calibrated_on_the_trials(calibrated_job, config):
 def through_servo_job(tmp_path_factory):
     """Seed 1 on the default robot with 0.035 s of servo lag, the default configuration."""
     from pipeline.config import compose
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     config = compose(["seed=1", "tracking=off", "robot.servo.lag_s=0.035"])
     folder = tmp_path_factory.mktemp("through_servo")

@@ -6,10 +6,13 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from pipeline.steps import START, adjust_settings, planner_settings, reward_weights
-from stages.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
+from pipeline.settings import adjust as adjust_settings
+from pipeline.settings import planner as planner_settings
+from pipeline.settings import reward as reward_weights
 from stages.evaluate.choice import choose_parameter, explained, on_phase
 from stages.plan import adjusted_target, plan_swing_up
+from stages.task import START
+from stages.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

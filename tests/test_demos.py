@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
 from pipeline.demos import RECORDINGS, write_demos
+from pipeline.project import PROJECT_ROOT
 from stages.ingest import read_recording
 from stages.ingest.demonstrator import count_half_swings
 
@@ -31,7 +32,7 @@ def test_shipped_recordings_are_what_the_demonstrator_records(regenerated, name)
 @pytest.mark.parametrize("name, pumps", [("one_pump", 1), ("two_pump", 2)])
 def test_a_shipped_demonstration_ingests_with_its_pumps(name, pumps):
     """demo.path=conf/demo/recordings/NAME.csv: the swing-up segment has its pumps."""
-    from pipeline.steps import ingest_swing_up
+    from pipeline.steps.ingest import ingest_swing_up
 
     path = f"conf/demo/recordings/{name}.csv"
     config = compose([f"demo={name}", f"demo.path={path}"])

@@ -21,8 +21,9 @@ from pathlib import Path
 import pytest
 from runs import Run, numbers, processes, read_summary, sweep_summaries
 
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
 from pipeline.dvc_stages import write_params
+from pipeline.project import PROJECT_ROOT
 
 SEED = 1  # succeeds on trial 2: imitation, then a plan on the learned model; cheap under DVC
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -77,7 +78,7 @@ def started(tmp_path_factory) -> Iterator[tuple[Path, dict[str, Run]]]:
 @pytest.fixture(scope="module")
 def reference(started, tmp_path_factory) -> dict:
     """summary.json of the in-process run of the default config with SEED (others run meanwhile)."""
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     folder = tmp_path_factory.mktemp("in_process")
     run_trials(compose([f"seed={SEED}"]), folder)

@@ -7,8 +7,8 @@ import pytest
 from filterpy.kalman import ExtendedKalmanFilter
 from scipy.linalg import block_diag
 
-from stages.vocabulary import FRAME_DT
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator, ideal_propagate
+from stages.vocabulary import FRAME_DT
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

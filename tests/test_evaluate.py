@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from stages.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
 from stages.evaluate import (
     AdjustSettings,
     ParameterChoice,
@@ -14,6 +13,7 @@ from stages.evaluate import (
     energy_direction,
     next_learner_state,
 )
+from stages.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

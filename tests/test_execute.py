@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from pipeline import io
-from pipeline.steps import TRIAL_SEED, rng_for, trial_dir
-from stages.vocabulary import FRAME_DT
+from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
 from stages.evaluate import balanced_seconds
 from stages.execute import ExecutionSettings, execute
 from stages.execute.world import build_world
+from stages.vocabulary import FRAME_DT
 
 
 def reference_position(commanded: np.ndarray) -> np.ndarray:

@@ -23,7 +23,8 @@ from hydra import initialize_config_dir
 from hydra.utils import instantiate
 from runs import numbers, processes, read_summary, sweep_summaries
 
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
+from pipeline.project import PROJECT_ROOT
 from pipeline.run import preflight
 
 CONF = str(PROJECT_ROOT / "conf")
@@ -106,7 +107,7 @@ TRIALS = 1  # the imitation trial: each job is short, and still writes its whole
 @pytest.fixture(scope="module")
 def in_process(tmp_path_factory) -> Callable[[int], dict]:
     """summary.json of the in-process run of a seed (trials.max = TRIALS, tracking off), once."""
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     done: dict[int, dict] = {}
 

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.config import PROJECT_ROOT
 from pipeline.pause import PAUSE_ENV, pause_point
+from pipeline.project import PROJECT_ROOT
 
 WAIT_S = 120  # starting Python and importing the hook takes well under a second when idle
 

@@ -8,9 +8,7 @@ import numpy as np
 import pytest
 from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
-from pipeline.steps import planner_settings
-from stages.task import in_capture_region
-from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
+from pipeline.settings import planner as planner_settings
 from stages.fit import balance_gain, catch_hand_response
 from stages.plan import (
     adjusted_target,
@@ -22,6 +20,8 @@ from stages.plan import (
     rollout,
     theta_dot_model,
 )
+from stages.task import in_capture_region
+from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

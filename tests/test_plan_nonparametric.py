@@ -9,8 +9,8 @@ import pytest
 from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline import io
-from pipeline.steps import local_model_settings, planner_settings
-from stages.vocabulary import BalancePolicy, TaskModel
+from pipeline.settings import local_model as local_model_settings
+from pipeline.settings import planner as planner_settings
 from stages.fit import balance_gain, catch_hand_response, fit_nonparametric
 from stages.plan import (
     DataSupport,
@@ -22,6 +22,7 @@ from stages.plan import (
     support_residuals,
     theta_dot_model,
 )
+from stages.vocabulary import BalancePolicy, TaskModel
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from pipeline import report
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
+from pipeline.project import PROJECT_ROOT
 
 
 def _summary(seed: int, success_on: int | None, n_trials: int, overrides: list[str],

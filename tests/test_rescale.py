@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from pipeline.steps import demo_length_ratio, ingest_swing_up
-from stages.vocabulary import FRAME_DT, GRAVITY, InputError
+from pipeline.settings import demo_length_ratio
+from pipeline.steps.ingest import ingest_swing_up
 from stages.ingest import froude_rescaled
+from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

@@ -8,10 +8,11 @@ import sys
 import numpy as np
 import pytest
 
-from pipeline.config import PROJECT_ROOT, compose
-from stages.vocabulary import FRAME_DT, InputError
+from pipeline.config import compose
+from pipeline.project import PROJECT_ROOT
 from stages.execute import ExecutionSettings, execute
 from stages.execute.world import build_world, robot_mjcf
+from stages.vocabulary import FRAME_DT, InputError
 
 MODELS = PROJECT_ROOT / "conf" / "robot" / "models"
 CARTPOLE = ["robot=mjcf", "robot.path=conf/robot/models/cartpole.xml", "robot.hinge=hinge_1"]
@@ -183,7 +184,7 @@ def test_the_cartpole_learns_to_swing_up_from_the_rescaled_demonstration(tmp_pat
     """The whole pipeline on the cart-pole model, the 0.18 m demonstration rescaled to its
     0.41 m pole: seed 2's imitation is caught and lost, and Eq. 1 fitted on it is the robot's
     pendulum (alpha2 = dt g / l = 0.40, not the demonstrator's 0.91)."""
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     config = compose([*CARTPOLE, "seed=2", "tracking=off", "demo.rescale=true"])
     summary = run_trials(config, tmp_path)

@@ -14,11 +14,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
-from pipeline.steps import TRIAL_SEED, ingest_balance, planner_settings, rng_for
-from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
+from pipeline.settings import planner as planner_settings
+from pipeline.steps.ingest import ingest_balance
+from pipeline.steps.layout import TRIAL_SEED, rng_for
 from stages.execute import braking_envelope, execute
 from stages.fit import fit_balance
 from stages.plan import adjusted_target, plan_swing_up
+from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 
 START = np.array([-np.pi, 0.0, 0.0, 0.0])
 SOFT_LIMIT_GIVE_M = 0.002

@@ -29,8 +29,9 @@ from typing import Any
 import pytest
 import yaml
 
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
 from pipeline.pause import PAUSE_ENV
+from pipeline.project import PROJECT_ROOT
 from stages.vocabulary import InputError
 
 MLFLOW = Path(sys.executable).with_name("mlflow")
@@ -423,7 +424,7 @@ def test_a_run_of_other_code_is_not_reused(tmp_path):
 @pytest.mark.slow
 def test_dvc_report_stage_logs_a_config_once(tmp_path):
     """`python -m pipeline.dvc_stages report` twice on the same outputs: one parent run."""
-    from pipeline.steps import run_trials
+    from pipeline.steps.sequence import run_trials
 
     uri = _sqlite(tmp_path)
     config = compose(["trials.max=1", f"tracking.uri={uri}", "tracking.experiment=dvc",

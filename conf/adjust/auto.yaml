@@ -12,12 +12,3 @@ candidates:
   delta_theta: {initial: 0.5, step: 0.2}  # rad
   terminal_velocity: {initial: 3.0, step: 1.0}  # rad/s
   c: {initial: 0.3, step: 0.15}
-stall:
-  # "no progress": the highest point did not improve by this much over the previous trial ...
-  min_height_gain: 0.02
-  # ... or the model stopped changing (relative change of every parameter below this) ...
-  min_parameter_change: 0.01
-  # ... or the plan stopped changing (relative RMS change of the planned hand acceleration
-  # below this: the paper's nonparametric stall, "the new data does not result in a changed
-  # planned trajectory").
-  min_plan_change: 0.02

@@ -9,12 +9,4 @@
 strategy: c
 initial: 0.3  # the paper's c = 0.3 (below 0.5); its sign follows undershoot (+) or overshoot (-)
 step: 0.15  # halved each time the outcome flips between undershoot and overshoot
-stall:
-  # "no progress": the highest point did not improve by this much over the previous trial ...
-  min_height_gain: 0.02
-  # ... or the model stopped changing (relative change of every parameter below this) ...
-  min_parameter_change: 0.01
-  # ... or the plan stopped changing (relative RMS change of the planned hand acceleration
-  # below this: the paper's nonparametric stall, "the new data does not result in a changed
-  # planned trajectory").
-  min_plan_change: 0.02
+candidates: {}  # only adjust=auto chooses among candidates

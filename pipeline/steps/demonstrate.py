@@ -1,0 +1,73 @@
+"""Step `demonstrate`: the job's demonstration files, the user's or the synthetic demonstrator's."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io, settings
+from pipeline.config import Config
+from pipeline.project import user_path
+from pipeline.steps.ingest import ingest_balance, ingest_swing_up
+from pipeline.steps.layout import DEMO_SEED, rng_for
+from stages.execute.world import build_world
+from stages.ingest import read_recording
+from stages.ingest.demonstrator import Recording, demonstrate_balancing, demonstrate_swing_up
+
+
+def check_user_files(config: Config) -> None:
+    """Check the user's files the config names, before any job starts: the format of the
+    recordings, and that a robot MJCF compiles and has the joints and actuator it needs."""
+    for source in (config.demo.path, config.demo.balance_path):
+        if source:
+            read_recording(user_path(source))
+    if config.robot.path:
+        build_world(settings.robot(config))
+
+
+def write_recording(path: Path, recording: Recording) -> None:
+    """The documented CSV format: header t,theta,x; s, rad, m."""
+    rows = np.column_stack([recording.t, recording.theta, recording.x])
+    lines = ["t,theta,x"] + [f"{t:.6f},{th:.6f},{x:.6f}" for t, th, x in rows]
+    io.write_text(path, "\n".join(lines) + "\n")
+
+
+def copy_user_file(config: Config, source: str, target: Path,
+                   check: Callable[[Config, Path], object]) -> None:
+    """Check a user's recording with ingestion's own checks, then copy it into the job.
+
+    Checked where the user put it, so every error names the user's file, not the job's copy.
+    """
+    path = user_path(source)
+    check(config, path)
+    io.write_bytes(target, path.read_bytes())
+
+
+def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
+    """The demonstration files in `job/demo/`: the user's, or the synthetic demonstrator's.
+
+    The first step of a job, so it checks all the user's files before anything is written.
+    """
+    check_user_files(config)
+    d, human = config.demo, config.demo.demonstrator
+    swing_path = Path(job) / "demo" / "demonstration.csv"
+    balance_path = Path(job) / "demo" / "balancing.csv"
+    if d.path:
+        copy_user_file(config, d.path, swing_path, ingest_swing_up)
+    if d.balance_path:
+        copy_user_file(config, d.balance_path, balance_path, ingest_balance)
+    if not d.path:
+        rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
+                                   settings.capture(config), human.balance_after_s,
+                                   human.angle_noise_rad, human.position_noise_m,
+                                   rng_for(config, DEMO_SEED, 0), human.pump_accel_m_s2)
+        write_recording(swing_path, rec)
+    if not d.balance_path:
+        rec = demonstrate_balancing(settings.balancing_length(config), human.balance_data_s,
+                                    human.balance_push_rad_s, human.balance_hand_noise_m_s2,
+                                    human.angle_noise_rad, human.position_noise_m,
+                                    rng_for(config, DEMO_SEED, 1))
+        write_recording(balance_path, rec)
+    return swing_path, balance_path

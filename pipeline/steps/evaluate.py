@@ -1,0 +1,49 @@
+"""Step `evaluate`: the verdict on trial k, the next learner state and the training database."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io, settings
+from pipeline.config import Config, plain
+from pipeline.steps.layout import learner_before, trial_dir, write_database
+from pipeline.steps.plan import planning_inputs
+from stages.evaluate import ParameterChoice, evaluate_trial, next_learner_state
+from stages.evaluate.choice import choose_parameter
+from stages.fit import hand_source, training_rows
+
+
+def evaluate(config: Config, job: Path, k: int) -> None:
+    """Trial k's evaluation.json, learner.json and database.npz."""
+    folder = trial_dir(job, k)
+    previous = io.read_npz(trial_dir(job, k - 1) / "database.npz")
+    previous_db, hand = previous["rows"], str(previous["hand_from"])
+    record = io.load_record(folder / "record.npz")
+    the_plan = io.load_plan(folder / "plan.npz")
+    model = io.load_model(folder / "model.json")
+    evaluation = evaluate_trial(record, the_plan, settings.evaluation(config))
+    adjust = settings.adjust(config)
+    chooser = None
+    if adjust.strategy == "auto":
+
+        def chooser(direction: float) -> ParameterChoice:
+            """auto's choice after trial k: replans of trial k for perturbed task parameters."""
+            inputs = planning_inputs(config, job, k)
+            return choose_parameter(inputs.replan, the_plan, record, inputs.model, inputs.rows,
+                                    adjust, settings.reward(config), direction)
+
+    learner = next_learner_state(learner_before(job, k), k, the_plan, model, record, evaluation,
+                                 adjust, config.capture.angle_rad, chooser,
+                                 io.load_estimator_length(folder / "model.json"))
+    io.write_json(folder / "evaluation.json", evaluation)
+    io.write_json(folder / "learner.json", learner)
+    m = config.model
+    residuals = previous["hand_residuals"]
+    if hand == "auto":  # decided on the first trial the robot ran
+        hand, measured = hand_source(record, m.trial_smoothing, m.after_plan_s,
+                                     plain(m.angle_at), m.window_frames, m.auto_residual_ratio)
+        residuals = [measured["commands"], measured["encoders"]]
+    rows = training_rows(record, k, m.trial_smoothing, m.after_plan_s, hand)
+    write_database(folder / "database.npz", np.vstack([previous_db, rows]), hand, residuals)

@@ -1,0 +1,40 @@
+"""Step `ingest`: the demonstration and balancing data smoothed, and the state before trial 1."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io, settings
+from pipeline.config import Config, plain
+from pipeline.steps.layout import trial_dir, write_database
+from stages.fit import ROW_COLUMNS
+from stages.ingest import ingest_balancing, ingest_demonstration
+from stages.vocabulary import BalanceData, Demonstration, LearnerState
+
+
+def ingest_swing_up(config: Config, path: Path) -> Demonstration:
+    """The demonstration at `path` ingested with the config's capture region and smoothing,
+    Froude-rescaled to the robot's pendulum if asked (`demo.rescale`)."""
+    return ingest_demonstration(path, config.capture.angle_rad, config.capture.velocity_rad_s,
+                                config.smoothing.swing, settings.demo_length_ratio(config))
+
+
+def ingest_balance(config: Config, path: Path) -> BalanceData:
+    """The balancing data at `path` ingested with the config's smoothing."""
+    return ingest_balancing(path, config.smoothing.balance)
+
+
+def ingest(config: Config, job: Path) -> None:
+    """The job's demonstration files ingested, and the initial learner state, as files."""
+    job = Path(job)
+    demo = ingest_swing_up(config, job / "demo" / "demonstration.csv")
+    balancing = ingest_balance(config, job / "demo" / "balancing.csv")
+    io.save_demonstration(job / "ingest" / "demonstration.npz", demo)
+    io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
+                 states=balancing.states, accel=balancing.accel)
+    start = trial_dir(job, 0)
+    write_database(start / "database.npz", np.empty((0, len(ROW_COLUMNS))),
+                   plain(config.model.hand_from))
+    io.write_json(start / "learner.json", LearnerState())

@@ -1,0 +1,37 @@
+"""Where a job's files live, the random streams of its seed, and the training database file."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io
+from pipeline.config import Config
+from stages.vocabulary import LearnerState
+
+DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
+
+
+def rng_for(config: Config, stream: int, index: int = 0) -> np.random.Generator:
+    """A random generator determined by the config's seed, a stream and an index."""
+    return np.random.default_rng([config.seed, stream, index])
+
+
+def trial_dir(job: Path, k: int) -> Path:
+    """Folder of trial k (0 holds the state before trial 1)."""
+    return Path(job) / "trials" / str(k)
+
+
+def learner_before(job: Path, k: int) -> LearnerState:
+    """The learner state after trial k-1."""
+    return io.load_learner(trial_dir(job, k - 1) / "learner.json")
+
+
+def write_database(path: Path, rows: np.ndarray, hand_from: str,
+                   hand_residuals: Sequence[float] = (np.nan, np.nan)) -> None:
+    """The training database: the rows, what their u is (`model.hand_from`; auto until the
+    first trial decides) and the Eq. 1 residuals (commands, encoders) auto decided on."""
+    io.write_npz(path, rows=rows, hand_from=hand_from, hand_residuals=np.asarray(hand_residuals,
+                                                                               dtype=float))

@@ -1,0 +1,124 @@
+"""The order of the steps, defined once: the in-process trial loop and dvc.yaml follow it.
+
+A job is `demonstrate`, `ingest`, then per trial `fit -> plan -> execute -> evaluate` until a
+trial succeeds or `trials.max` is reached (§6). Each step is the function of its own name in
+its own module (`pipeline.steps.<name>`), imported when it runs, so a DVC stage process imports
+its step's code only. The files a step reads and writes and the params it depends on are
+declared here too: `pipeline.dvcfile` writes dvc.yaml from them.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from pipeline import io
+from pipeline.config import Config
+from pipeline.pause import pause_point
+from pipeline.steps.layout import learner_before, trial_dir
+from pipeline.steps.summary import summarize
+
+PREVIOUS, THIS = "{prev}", "{k}"  # trial placeholders in the declared paths
+
+
+@dataclass(frozen=True)
+class Step:
+    """One step: its name (and module's), the job files it reads and writes, its params.
+
+    Paths are relative to the job directory; in a trial step `{k}` is this trial, `{prev}` the
+    one before.
+    """
+
+    name: str
+    reads: tuple[str, ...]
+    writes: tuple[str, ...]
+    params: tuple[str, ...]
+
+    @property
+    def module(self) -> str:
+        """The module holding the step's function."""
+        return f"pipeline.steps.{self.name}"
+
+    def run(self, config: Config, job: Path, *trial: int) -> None:
+        """Run the step on a job directory (trial steps take the trial number)."""
+        getattr(importlib.import_module(self.module), self.name)(config, Path(job), *trial)
+
+
+DEMONSTRATE = Step(
+    "demonstrate", reads=(), writes=("demo",),
+    params=("seed", "capture", "demo.path", "demo.balance_path", "demo.demonstrator",
+            "robot"),  # the designed swing-up ends inside `capture`; `robot`: §5's pendulum
+)
+INGEST = Step(
+    "ingest", reads=("demo",), writes=("ingest", "trials/0"),
+    params=("capture.angle_rad", "capture.velocity_rad_s", "smoothing.swing",
+            "smoothing.balance", "model.hand_from", "demo.length_m", "demo.rescale",
+            "demo.rescale_to_m", "demo.demonstrator.length_m",
+            "robot"),  # a demonstration is rescaled to the robot's pendulum
+)
+TRIAL_STEPS = (
+    Step("fit",
+         reads=("ingest/balancing.npz", "trials/{prev}/database.npz",
+                "trials/{prev}/learner.json"),
+         writes=("trials/{k}/model.json",),
+         params=("model.kind", "model.angle_at", "model.window_frames", "model.hand_from",
+                 "model.lwr", "balance", "robot", "trials.max")),
+    Step("plan",
+         reads=("ingest/demonstration.npz", "trials/{prev}/learner.json",
+                "trials/{prev}/database.npz", "trials/{k}/model.json"),
+         writes=("trials/{k}/plan.npz",),
+         params=("planner", "robot", "capture", "trials.max")),  # robot: the hand's limits
+    Step("execute",
+         reads=("trials/{prev}/learner.json", "trials/{k}/plan.npz", "trials/{k}/model.json"),
+         writes=("trials/{k}/record.npz",),
+         params=("seed", "robot", "capture", "success.hold_s", "trials.max")),
+    Step("evaluate",
+         reads=("ingest/demonstration.npz", "trials/{prev}/learner.json",
+                "trials/{prev}/database.npz", "trials/{k}/record.npz", "trials/{k}/plan.npz",
+                "trials/{k}/model.json"),
+         writes=("trials/{k}/evaluation.json", "trials/{k}/learner.json",
+                 "trials/{k}/database.npz"),
+         params=("adjust", "success", "capture", "planner", "robot", "model", "trials.max")),
+)
+STEPS = {step.name: step for step in (DEMONSTRATE, INGEST, *TRIAL_STEPS)}
+
+
+def trial_needed(config: Config, job: Path, k: int) -> bool:
+    """Trial k runs unless an earlier trial succeeded or k is beyond trials.max."""
+    return k <= config.trials.max and not learner_before(job, k).succeeded
+
+
+def run_trial_step(config: Config, job: Path, step: Step, k: int) -> None:
+    """Run a trial step, or for a trial that does not run, stand in for its outputs.
+
+    A stage DVC unrolls must write every declared output: a file trial k-1 also has (the
+    learner state, the database) is carried forward, any other marks the trial skipped.
+    """
+    if trial_needed(config, job, k):
+        return step.run(config, job, k)
+    for path in step.writes:
+        out = Path(job) / path.replace(THIS, str(k))
+        before = trial_dir(job, k - 1) / out.name
+        if before.exists():
+            io.write_bytes(out, before.read_bytes())
+        elif out.suffix == ".npz":
+            io.write_npz(out, skipped=True)
+        else:
+            io.write_json(out, {"skipped": True})
+
+
+def run_trials(config: Config, job: Path) -> dict:
+    """The whole job in-process: the demonstration, then trials until success or trials.max."""
+    job = Path(job)
+    DEMONSTRATE.run(config, job)
+    INGEST.run(config, job)
+    for k in range(1, config.trials.max + 1):
+        for step in TRIAL_STEPS:
+            step.run(config, job, k)
+        # A test may hold the job here, trial k's outputs staged (pipeline.pause); else a no-op.
+        pause_point("trial_done")
+        if learner_before(job, k + 1).succeeded:
+            break
+    return summarize(config, job, config.trials.max)
+

@@ -1,0 +1,78 @@
+"""summary.json and the DVC metrics of a job, read from its trial folders."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from pipeline import io
+from pipeline.config import Config
+from pipeline.project import code_digest
+from pipeline.steps.layout import trial_dir
+
+
+def trial_summary(job: Path, k: int) -> dict | None:
+    """The per-trial entry of summary.json, or None if trial k did not run."""
+    folder = trial_dir(job, k)
+    if not (folder / "evaluation.json").exists():
+        return None
+    evaluation = io.read_json(folder / "evaluation.json")
+    if evaluation.get("skipped"):
+        return None
+    model = io.read_json(folder / "model.json")["task_model"]
+    the_plan = io.load_plan(folder / "plan.npz")
+    return {
+        "trial": k, "kind": the_plan.kind, "success": evaluation["success"],
+        "outcome": evaluation["outcome"], "max_height": evaluation["max_height"],
+        "alpha1": model["alpha1"], "alpha2": model["alpha2"],
+        **{f"bandwidth_{name}": value for name, value in (model.get("bandwidths") or {}).items()},
+        **{f"cv_bandwidth_{name}": value
+           for name, value in (model.get("cv_bandwidths") or {}).items()},
+        "cv_rmse": model.get("cv_rmse"),
+        "delta_theta": the_plan.target.delta_theta, "c": the_plan.target.c,
+        "terminal_velocity": the_plan.target.terminal_velocity,
+        "cost": evaluation["cost"], "plan_cost": None if np.isnan(the_plan.cost) else the_plan.cost,
+        "transition_deviation": evaluation["transition_deviation"],
+        "balanced_s": evaluation["balanced_s"],
+        **learner_entry(folder, k),
+        "plan_reaches_capture": the_plan.reaches_capture,
+    }
+
+
+def learner_entry(folder: Path, k: int) -> dict:
+    """Trial k's verdicts from the learner history: stalled, why, the plan change, the task
+    parameter the search moved for this trial (`searched`), and, on the trial after which
+    adjust=auto chose one, that parameter (`chosen`) and each candidate's score."""
+    entry = next((h for h in io.read_json(folder / "learner.json")["history"] if h["trial"] == k),
+                 {})
+    choice = entry.get("choice") or {}
+    return {"stalled": entry.get("stalled", False),
+            "stall_reasons": ",".join(entry.get("stall_reasons", [])),
+            "plan_change": entry.get("plan_change"),
+            "searched": entry.get("searched"), "chosen": choice.get("parameter"),
+            **{f"choice_score_{name}": score
+               for name, score in (choice.get("scores") or {}).items()}}
+
+
+def summarize(config: Config, job: Path, n_trials: int) -> dict:
+    """summary.json and the DVC metrics file of a job from its trial folders."""
+    trials = [s for k in range(1, n_trials + 1) if (s := trial_summary(job, k))]
+    success = next((t["trial"] for t in trials if t["success"]), None)
+    summary = {
+        "config": config.as_dict(), "config_digest": config.digest(),
+        "code_digest": code_digest(),
+        "success": success is not None, "trials_to_success": success, "trials": trials,
+    }
+    job = Path(job)
+    io.write_json(job / "summary.json", summary)
+    last = trials[-1] if trials else {}
+    io.write_json(job / "metrics.json", {
+        "success": summary["success"], "trials_to_success": success,
+        "trials_run": len(trials), "final_max_height": last.get("max_height"),
+        "final_alpha1": last.get("alpha1"), "final_alpha2": last.get("alpha2"),
+        "final_delta_theta": last.get("delta_theta"), "final_c": last.get("c"),
+        "final_terminal_velocity": last.get("terminal_velocity"),
+        "imitation_max_height": trials[0]["max_height"] if trials else None,
+    })
+    return summary

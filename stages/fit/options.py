@@ -1,0 +1,59 @@
+"""The fit stage's choices, as Enums a config validates: model kind, Eq. 1's angle, LWR forms."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class ModelKind(StrEnum):
+    """The task model (§4): Eq. 1 by linear regression, or locally weighted regression."""
+
+    parametric = "parametric"
+    nonparametric = "nonparametric"
+
+
+class AngleAt(StrEnum):
+    """Where in a 60 Hz frame Eq. 1's angle terms are evaluated."""
+
+    mid_frame = "mid_frame"
+    frame_start = "frame_start"
+
+
+class ModelHand(StrEnum):
+    """The model's u: the commanded hand acceleration, the encoders', or chosen on trial 1."""
+
+    commands = "commands"
+    encoders = "encoders"
+    auto = "auto"
+
+
+class LocalForm(StrEnum):
+    """The local model of locally weighted regression: affine in u, or linear in all inputs."""
+
+    control_affine = "control_affine"
+    linear = "linear"
+
+
+class FoldSplit(StrEnum):
+    """How the bandwidth search's cross-validation folds split the rows."""
+
+    contiguous = "contiguous"
+    shuffled = "shuffled"
+    trials = "trials"
+
+
+class BandwidthRule(StrEnum):
+    """Which bandwidth the search keeps: the best score, or the largest within one SE of it."""
+
+    one_standard_error = "one_standard_error"
+    best = "best"
+
+
+class LwrInput(StrEnum):
+    """An input of the nonparametric model: a state component or the hand acceleration u."""
+
+    theta = "theta"
+    theta_dot = "theta_dot"
+    x = "x"
+    x_dot = "x_dot"
+    u = "u"

@@ -39,8 +39,10 @@ test-fast: setup
 lint: setup
 	$(BIN)/ruff check .
 
+# params.yaml (conf/ composed) and dvc.yaml (pipeline/steps/sequence.py), both generated.
 params: setup
 	$(BIN)/python -m pipeline.dvc_stages params
+	$(BIN)/python -m pipeline.dvcfile
 
 clean:
 	rm -rf outputs/* .dvc/tmp .dvc/cache

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+import typing
+
 import pytest
 
-from pipeline.config import Config, compose, validate
+from pipeline.config import Config, RobustnessConfig, compose, validate
+from pipeline.project import PROJECT_ROOT
 from stages.vocabulary import InputError
 
 
@@ -103,3 +107,50 @@ def test_unknown_key_names_the_key(where):
     message = str(caught.value)
     assert ".".join([*where, "nosuch"]) in message
     assert "\n" not in message
+
+
+def _schema_fields(schema: type, where: str = "") -> list[tuple[str, dataclasses.Field]]:
+    """Every field of a schema dataclass tree, by dotted name."""
+    found = []
+    for f in dataclasses.fields(schema):
+        name = f"{where}.{f.name}" if where else f.name
+        found.append((name, f))
+        kind = typing.get_type_hints(schema)[f.name]
+        if dataclasses.is_dataclass(kind):
+            found += _schema_fields(kind, name)
+    return found
+
+
+@pytest.mark.parametrize("schema", [Config, RobustnessConfig])
+def test_the_schema_has_no_defaults_of_its_own(schema):
+    """Every value is in conf/'s YAML, once: the schema only types and bounds it."""
+    defaults = [name for name, f in _schema_fields(schema)
+                if f.default is not dataclasses.MISSING
+                or f.default_factory is not dataclasses.MISSING]
+    assert not defaults
+
+
+GROUP_OPTIONS = sorted(
+    (path.parent.relative_to(PROJECT_ROOT / "conf").as_posix(), path.stem)
+    for path in (PROJECT_ROOT / "conf").glob("*/**/*.yaml")
+    if path.parent.name not in ("launcher", "sweep") and "models" not in path.parts
+    and "recordings" not in path.parts)
+
+
+@pytest.mark.parametrize(("group", "option"), GROUP_OPTIONS,
+                         ids=[f"{g}={o}" for g, o in GROUP_OPTIONS])
+def test_every_option_of_every_group_composes_into_the_schema(group, option):
+    """Composing any option leaves no field MISSING (the YAML gives every value)."""
+    extra = ["robot.path=conf/robot/models/cartpole.xml"] if (group, option) == ("robot", "mjcf") \
+        else []
+    config = compose([f"{group}={option}", *extra])
+    assert validate(config.as_dict()).digest() == config.digest()
+
+
+def test_the_stall_rule_is_written_once():
+    """Every adjust strategy takes the one stall block of conf/adjust/stall/default.yaml."""
+    stall = {compose([f"adjust={name}"]).adjust.stall.min_plan_change
+             for name in ("none", "delta_theta", "c", "terminal_velocity", "auto")}
+    assert stall == {0.02}
+    assert not any("\nstall:" in yaml_path.read_text()
+                   for yaml_path in (PROJECT_ROOT / "conf" / "adjust").glob("*.yaml"))

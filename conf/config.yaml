@@ -30,23 +30,20 @@ balance:
   # Design Eq. 5 for the robot's servo as the trials so far show it (`stages.fit.fit_servo`:
   # commanded to realised hand acceleration, an ARX model in the controller's state; with
   # a[k] = u[k] the gain is Eq. 5's). Beyond the paper, on by default: the Eq. 4 weights stay
-  # the paper's, the LQR then also knows the servo's lag. On 50 drawn plants
-  # (conf/robustness.yaml) it, robot.estimator.calibrate_length, model.hand_from=auto and
-  # planner.catch_horizon_s take the learner from 14 to 48 successes; on the paper's robot
-  # the parametric experiments keep their trials to success but the drag robot's c search
-  # (README, Robustness). On the cart-pole with a 30 ms motor lag it alone
-  # turns 0/10 into trial 2 on seeds 0-9. false: Eq. 5 for a hand that does what it is told.
+  # the paper's, and the LQR also knows the servo's lag, which otherwise makes the catch
+  # oscillate into the workspace limit on laggy hands (docs/robustness.md, docs/own-robot.md).
+  # false: Eq. 5 for a hand that does what it is told.
   servo_model: true
 
 smoothing:
   # Smoothing-spline penalties (scipy make_smoothing_spline `lam`, same for theta and x) used to
   # estimate velocities and accelerations from 60 Hz positions. Explicit, because generalised
-  # cross-validation was seen to pick a near-straight line for some trial recordings, and on
-  # balancing data a one-step regression on cross-validated smoothing is biased badly by the
-  # errors in its inputs (the human's balancing hand moves below about 3 Hz).
-  swing: 1.0e-5  # demonstrations (velocity error ~0.13 rad/s at 0.01 rad noise)
+  # cross-validation can pick a near-straight line for a trial recording, and on balancing
+  # data a one-step regression on cross-validated smoothing is biased badly by the errors in
+  # its inputs.
+  swing: 1.0e-5  # demonstrations: light, to keep the fast swing's velocities
   # (robot trials are smoothed as the task model needs: `model.trial_smoothing`)
-  balance: 1.0e-3  # balancing data for Eq. 3
+  balance: 1.0e-3  # balancing data for Eq. 3: heavier, as the balancing hand moves slowly
 
 success:
   hold_s: 5.0  # balanced this long ...

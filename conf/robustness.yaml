@@ -1,5 +1,5 @@
-# The robustness study (`python -m pipeline.robustness`, issue 7 "Beyond the paper"): the
-# learner, and a model-free baseline beside it, on many plants drawn from ranges around the
+# The robustness study (`python -m pipeline.robustness`, beyond the paper; docs/robustness.md):
+# the learner, and a model-free baseline beside it, on many plants drawn from ranges around the
 # robot of each learner configuration. Override anything on the command line, e.g.
 #   python -m pipeline.robustness plants=10 seed=1 n_jobs=2 large.plants=0
 #   python -m pipeline.robustness '+learners.nonparametric=["model=nonparametric","adjust=c"]'

@@ -21,5 +21,5 @@ demonstrator:
   balance_hand_noise_m_s2: 6.0  # std of the human hand's wavering (0.2-3 Hz), which excites the fit
   angle_noise_rad: 0.01
   position_noise_m: 0.003
-  pump_accel_m_s2: 6.5  # m/s^2; the hardest two-pump swing-up (8) peaks 0.65 rad from upright on its
-  # second pump, all but caught there; at 6.5 it peaks 1.5 rad away, a pump, not a near miss
+  pump_accel_m_s2: 6.5  # m/s^2; gentler than the hardest two-pump swing-up, whose second pump
+  # is all but caught (a near miss): here the second pump stays well short, a real pump

@@ -7,10 +7,9 @@ defaults:
   - _self_
 
 kind: nonparametric
-# Smoothing penalty for the robot trials' states. LWR is fitted to one-step changes of
-# theta_dot, which the light smoothing of the parametric model leaves noisy: on a trial-1
-# recording, Eq. 1 explains the one-step changes to an RMSE of 0.40 rad/s at 1e-6, 0.14 at
-# 1e-5 (0.14 on the true states too).
+# Smoothing penalty (scipy make_smoothing_spline `lam`) for the robot trials' states. LWR is
+# fitted to one-step changes of theta_dot, which the parametric model's lighter smoothing leaves
+# noisy; at this penalty Eq. 1 explains them as well as it does the true states' (no bias yet).
 trial_smoothing: 1.0e-5
 # Seconds of the free swing after the plan (no balance controller) also kept as training data.
 after_plan_s: 0.0
@@ -23,10 +22,9 @@ window_frames: 6
 # (`stages.fit.fit_servo`, `stages.plan.hand_motion`); auto (beyond the paper, the default),
 # chosen on the first trial: the commands unless Eq. 1 fitted with them leaves more than
 # auto_residual_ratio times the residual it leaves fitted with the encoders'
-# (`stages.fit.hand_source`). Measured on trial 1: 0.89-1.36 on the paper's robot (seeds 0-9),
-# 3.1-8.7 on drawn plants whose servo lag (0.038-0.040 s) left Eq. 1 on the commands
-# undershooting every plan. Encoders throughout make the paper's robot worse: its accurate
-# plans arrive with the demonstrated transition's speed, which the catch does not absorb
-# (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 4 instead of 2 on every seed; README).
+# (`stages.fit.hand_source`). The ratio stays near 1 where the hand follows its commands and
+# is large where a servo lag leaves Eq. 1 on the commands undershooting every plan; 2 lies
+# between. Not encoders always: on the paper's robot the accurate plans then arrive with the
+# demonstrated transition's speed, which the catch does not absorb (docs/robustness.md).
 hand_from: auto
 auto_residual_ratio: 2.0

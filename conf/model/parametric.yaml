@@ -6,15 +6,14 @@ defaults:
 kind: parametric
 # Where in the 60 Hz frame Eq. 1's sin/cos terms take the angle: frame_start is the paper's
 # literal theta_k; mid_frame (theta_k + dt theta_dot_k / 2) removes a discretisation bias
-# that the fast upswing (0.17 rad per frame) puts into a2 and the planner turns into overshoot.
+# that the fast upswing puts into a2 and the planner turns into overshoot.
 angle_at: mid_frame
 # Eq. 1 is regressed on sums over this many consecutive frames, so that its regressors come
 # from angles and exact commands instead of noisy estimated velocities (1 = one-step form).
 window_frames: 6
 # Smoothing penalty (scipy make_smoothing_spline `lam`) for the robot trials' states: heavier
-# smoothing shrinks the accelerations and biases a2 low (measured on a perfect-servo robot,
-# one-step fit: 0.549 at 1e-5, 0.556 at 1e-6, 0.561 at 1e-7, ideal 0.564), and a 2-3% low a2
-# is enough for plans to overshoot. The window sums average the noise this leaves.
+# smoothing shrinks the accelerations and biases a2 low, and even a slightly low a2 makes plans
+# overshoot. The window sums average the noise this light smoothing leaves.
 trial_smoothing: 1.0e-6
 # Seconds of the free swing after the plan (no balance controller) also kept as training data.
 after_plan_s: 0.0
@@ -24,10 +23,9 @@ after_plan_s: 0.0
 # (`stages.fit.fit_servo`, `stages.plan.hand_motion`); auto (beyond the paper, the default),
 # chosen on the first trial: the commands unless Eq. 1 fitted with them leaves more than
 # auto_residual_ratio times the residual it leaves fitted with the encoders'
-# (`stages.fit.hand_source`). Measured on trial 1: 0.89-1.36 on the paper's robot (seeds 0-9),
-# 3.1-8.7 on drawn plants whose servo lag (0.038-0.040 s) left Eq. 1 on the commands
-# undershooting every plan. Encoders throughout make the paper's robot worse: its accurate
-# plans arrive with the demonstrated transition's speed, which the catch does not absorb
-# (default job, seeds 0-9: 4 2 3 2 2 4 4 2 4 4 instead of 2 on every seed; README).
+# (`stages.fit.hand_source`). The ratio stays near 1 where the hand follows its commands and
+# is large where a servo lag leaves Eq. 1 on the commands undershooting every plan; 2 lies
+# between. Not encoders always: on the paper's robot the accurate plans then arrive with the
+# demonstrated transition's speed, which the catch does not absorb (docs/robustness.md).
 hand_from: auto
 auto_residual_ratio: 2.0

@@ -13,15 +13,15 @@ weights:
 control_weight: 0.0005
 # The transition state (the last planned frame) carries the weight it needs so that the
 # optimum ends in the capture region; the demo-seeded local optimum otherwise stops short.
-# The hand's velocity there counts too: the balance controller inherits it, and with a
-# weight of 2 plans handed over a hand moving at 1.0-1.2 m/s that LQR then ran into the
-# workspace limit (parametric seeds 0-4: trials to success 6,2,3,2,2 at 2; 2,2,2,2,2 at 50).
+# The hand's velocity there counts as much as the pendulum's: the balance controller inherits
+# it, and with a light x_dot weight plans handed over a fast hand that LQR then ran into the
+# workspace limit.
 transition_weights:
   theta: 2000.0
   theta_dot: 50.0
   x: 20.0
   x_dot: 50.0
-workspace_margin_m: 0.05  # plans keep this far inside the workspace (stiff penalty: to 0.1 mm)
+workspace_margin_m: 0.05  # m, plans keep this far inside the workspace (stiff penalty below)
 workspace_weight: 1000000.0
 # ... and so does the point where the hand would stop, braking at this fraction of its
 # acceleration limit: the balance controller inherits the hand's speed at the transition.
@@ -30,9 +30,9 @@ braking_fraction: 0.5
 # the hand's positions over this long of the catch (Eq. 3 closed by the Eq. 5 gain of the
 # trial's model, the pendulum upright: `stages.fit.catch_hand_response`), linear in the
 # transition's x and x_dot, keep inside the workspace as the plan's own do. Beyond the paper:
-# the demonstrated hand-over (about 1 m/s towards the limit) ran the catch of long, slow
-# pendulums into the limit on every trial; on three draws of 50 plants this takes the default
-# from 47, 47, 45 to 48, 49, 48 successes (README, Robustness). 0: off (the paper's plan).
+# the demonstrated hand-over, fast towards the limit, runs the catch of long, slow pendulums
+# into the limit, and the LQR brakes the hand only by leaning the pendulum against it
+# (docs/robustness.md). 0: off (the paper's plan).
 catch_horizon_s: 3.0
 max_iterations: 200
 # The data-support term for nonparametric models: planned frames whose model query has a

@@ -14,8 +14,8 @@ hand:
   accel_limit_m_s2: 30.0  # the planner and the balance controller never command more
 servo:
   # PD plus feed-forward of the hand's own mass only (it ignores the pendulum's load), driving
-  # a force actuator with a first-order lag: the hand lags its commands (measured: about 2 mm rms
-  # on the demonstrated motion, 12% rms acceleration error on a planned swing-up).
+  # a force actuator with a first-order lag: the hand lags its commands as a real arm's does,
+  # a tracking error the learned models must absorb.
   kp: 1500.0
   kv: 70.0
   lag_s: 0.015
@@ -42,17 +42,16 @@ estimator:
   # robot's trials (g dt / a2 of Eq. 1 fitted to them, whichever model the planner uses;
   # `pipeline.steps.estimator_length`), where that is more than calibrate_tolerance from
   # length_m: the designer's length stays unless the trials contradict it beyond the fit's own
-  # scatter (0.2855-0.290 m over seeds 0-9 on this robot, whose effective length is 0.290 m;
-  # calibrating to it there moved the marginal catch of the one-pump nonparametric runs into
-  # the workspace limit on seeds 3, 6 and 9). README, Robustness.
+  # scatter, since calibrating a right length to that scatter moves marginal catches into the
+  # workspace limit (docs/robustness.md).
   calibrate_length: true
-  calibrate_tolerance: 0.05
+  calibrate_tolerance: 0.05  # relative to length_m
   accel_noise: 4.0  # std of unmodelled hand acceleration [m/s^2]
   angular_accel_noise: 4.0  # std of unmodelled angular acceleration [rad/s^2]
   # The hand motion the filter's model is driven by. encoders: the accelerations the hand
   # really made, which the arm's own joint sensors report without the camera's delay (the
   # forward prediction over the 0.12 s delay then sees the servo's tracking errors); commands:
-  # the commanded accelerations. Measured on trials that end braking hard: the velocity
-  # estimate at the transition was 1.2-1.4 rad/s too fast from commands, and the balance
-  # controller did not take over a pendulum inside the capture region.
+  # the commanded accelerations, which miss the servo's lag: on trials that end braking hard
+  # their velocity estimate at the transition is too fast, and the balance controller does
+  # not take over a pendulum inside the capture region.
   hand_from: encoders

@@ -1,4 +1,4 @@
-# A MuJoCo model of your own: a pole on a horizontally moving base (README, "Your own robot").
+# A MuJoCo model of your own: a pole on a horizontally moving base (docs/own-robot.md).
 #   python -m pipeline.run robot=mjcf robot.path=FILE robot.slider=NAME robot.hinge=NAME
 # The model needs a limited slide joint (horizontal; its range, which must contain 0, is the
 # hand's workspace), an unlimited hinge on a body the slider moves, its axis horizontal and

@@ -1,4 +1,4 @@
-# Log to a running MLflow tracking server (see the README, "Tracking server"), e.g.
+# Log to a running MLflow tracking server (docs/tracking.md), e.g.
 # `tracking=server tracking.uri=http://127.0.0.1:5000`. The job checks the server's /health
 # before any trial runs and stops with one line (exit status 2) if it does not answer.
 enabled: true

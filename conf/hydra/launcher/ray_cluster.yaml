@@ -1,4 +1,5 @@
-# A running Ray cluster through hydra-ray-launcher (`pip install -e '.[ray]'`): one task per job.
+# A running Ray cluster through hydra-ray-launcher (`pip install -e '.[ray]'`): one task per job
+# (docs/tracking.md).
 #   RAY_ADDRESS=head-node:6379 python -m pipeline.run -m hydra/launcher=ray_cluster seed=0,1,2
 # `hydra/launcher=ray` instead starts a local Ray instance on this machine.
 defaults:

@@ -1,23 +1,23 @@
-# Locally weighted regression (the nonparametric model; parametric models ignore it).
-# Bandwidths per input (theta, theta_dot, x, x_dot, u), in the inputs' units; null: chosen by
-# cross-validation on the training set each trial (see `search`).
+# Locally weighted regression (§4, the nonparametric model; parametric models ignore it;
+# docs/models.md).
 # Candidate inputs (the paper's: theta, theta_dot, x, x_dot, u); the others are left out.
 inputs: [theta, theta_dot, x, x_dot, u]
 # Inputs cross-validation may not leave out: the planner acts through the control, and a model
-# that ignores it cannot plan (measured: along the first trial's single trajectory CV left u
-# out in 5 of 5 seeds, and the next plan repeated the imitation).
+# that ignores it cannot plan. Along the first trial's single trajectory cross-validation
+# tends to drop u, and the next plan then repeats the imitation.
 required: [u]
+# Bandwidths per input (theta, theta_dot, x, x_dot, u), in the inputs' units; null: chosen by
+# cross-validation on the training set each trial (see `search`).
 bandwidths: null
 # The form of each local model. control_affine: linear in the state features and affine in the
 # control, y ~ f(s) + g(s) u (a generic property of a force- or acceleration-driven mechanism,
-# not Eq. 1's structure); linear: linear in all inputs. Replaying the next trial's commands,
-# the energy at the transition is predicted to 0.43 (control_affine) against 0.86 (linear)
-# of the full swing's 2 (mean error over 126 trials; Eq. 1: 0.16).
+# not Eq. 1's structure); linear: linear in all inputs. The affine form predicts what new
+# commands do to the swing's energy far better, which is what the planner asks of it.
 local_form: control_affine
 # §7: "the planner needed oversmoothed models": the bandwidths used are the cross-validated
 # (or fixed) ones times this factor.
 oversmoothing: 2.0
-ridge: 1.0e-5  # on the slopes, in bandwidth-scaled units (1e-3: 0.48 instead of 0.43 above)
+ridge: 1.0e-5  # on the slopes, in bandwidth-scaled units; small: shrinking them costs accuracy
 cutoff: 4.0  # bandwidths; points farther away (weight below exp(-8)) are left out
 search:
   # Candidate bandwidths in units of each input's spread on the training set, searched one

@@ -1,0 +1,87 @@
+"""Eq. 1, the parametric task model, by linear regression on window sums of the rows.
+
+    theta_dot[k+1] = (1 - a1) theta_dot[k] + a2 (sin theta[k] + u[k] cos theta[k] / g),
+
+fitted on the swing-up segments of all robot trials so far, with the commanded hand
+acceleration as u (so the model absorbs the robot's tracking errors, as the paper notes).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stages.fit.regression import linear_coefficients
+from stages.fit.rows import FRAME, THETA_DOT_K, THETA_DOT_NEXT, THETA_K, THETA_NEXT, TRIAL, U_K
+from stages.vocabulary import FRAME_DT, GRAVITY, TaskModel
+
+
+def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.ndarray:
+    """The angle at which Eq. 1's gravity and hand terms are evaluated for frame k.
+
+    "frame_start" is the paper's literal theta_k. "mid_frame" is theta_k + dt theta_dot_k / 2:
+    at 60 Hz the fast upswing moves theta by up to 0.17 rad in a frame, and the start-of-frame
+    angle biases the regression (measured here: the gravity and hand coefficients come out
+    10% apart when fitted separately, 5% apart at mid-frame), which the planner's sensitivity
+    near upright turns into overshoot.
+    """
+    if angle_at == "mid_frame":
+        return theta + 0.5 * FRAME_DT * theta_dot
+    return theta
+
+
+def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 1 summed over `window` consecutive frames: regressors and targets for (a1, a2).
+
+    Summing theta_dot[m+1] - theta_dot[m] = -a1 theta_dot[m] + a2 f[m] over frames k..k+w-1
+    gives theta_dot[k+w] - theta_dot[k] = -a1 (theta[k+w] - theta[k]) / dt + a2 sum f[m]. The
+    regressors then come from angles and the exact commands, not from estimated velocities,
+    whose noise biases a one-step regression on them (errors in variables: measured here, a1
+    came out 0.034 and a2 2% low); the longer sum also averages the noise of the target
+    (seeds 0-9 succeed by trial 3 for 9 of 10 with 6 frames, 7 of 10 with 1). Windows never
+    cross a gap (a left-out frame) or a trial boundary.
+    """
+    gravity_term = _gravity_term(rows, angle_at)
+    regressors, targets = [], []
+    for start in range(len(rows) - window + 1):
+        end = start + window - 1
+        block = rows[start : end + 1]
+        if block[-1, TRIAL] != block[0, TRIAL] or block[-1, FRAME] - block[0, FRAME] != end - start:
+            continue
+        targets.append(rows[end, THETA_DOT_NEXT] - rows[start, THETA_DOT_K])
+        regressors.append([-(rows[end, THETA_NEXT] - rows[start, THETA_K]) / FRAME_DT,
+                           gravity_term[start : end + 1].sum()])
+    return np.array(regressors).reshape(-1, 2), np.array(targets)
+
+
+def _gravity_term(rows: np.ndarray, angle_at: str) -> np.ndarray:
+    """sin(theta) + u cos(theta) / g of Eq. 1 for each row."""
+    theta = model_angle(rows[:, THETA_K], rows[:, THETA_DOT_K], angle_at)
+    return np.sin(theta) + rows[:, U_K] * np.cos(theta) / GRAVITY
+
+
+def eq1_regression_data(rows: np.ndarray, angle_at: str, window: int
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 1's regressors and targets on `window`-frame sums, one-frame ones where the rows
+    hold too few whole windows."""
+    features, targets = window_sums(rows, angle_at, window)
+    if len(targets) < 2:
+        features, targets = window_sums(rows, angle_at, 1)
+    return features, targets
+
+
+def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> TaskModel:
+    """Eq. 1 by linear regression (no intercept) on `window`-frame sums (see `window_sums`)."""
+    features, targets = eq1_regression_data(rows, angle_at, window)
+    alpha1, alpha2 = (float(v) for v in linear_coefficients(features, targets))
+    return TaskModel(kind="parametric", alpha1=alpha1, alpha2=alpha2, n_frames=int(len(rows)),
+                     angle_at=angle_at)
+
+
+def eq1_residual(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> float:
+    """RMS residual (rad/s) of Eq. 1's regression on `window`-frame sums: what it leaves
+    unexplained in the rows (`fit_parametric`'s fit)."""
+    features, targets = eq1_regression_data(rows, angle_at, window)
+    if len(targets) < 2:
+        return float("nan")
+    coefficients = linear_coefficients(features, targets)
+    return float(np.sqrt(np.mean((features @ coefficients - targets) ** 2)))

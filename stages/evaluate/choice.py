@@ -23,8 +23,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from stages.evaluate import AdjustSettings, ParameterChoice
-from stages.plan import rollout, theta_dot_model
+from stages.evaluate.adjust import AdjustSettings, ParameterChoice
+from stages.plan.predictors import theta_dot_model
+from stages.plan.rollout import rollout
 from stages.task import Eq6Weights
 from stages.vocabulary import Plan, TaskModel, TrialRecord, task_parameters
 

@@ -26,6 +26,7 @@ def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
     lead = 0.5 * FRAME_DT if model.angle_at == "mid_frame" else 0.0
 
     def predict(state: tuple[float, ...], u: float) -> StepPrediction:
+        """Eq. 1's theta_dot[k+1] at (state, u) and its gradient; no data support."""
         theta_dot = state[1]
         theta = state[0] + lead * theta_dot
         s, c = math.sin(theta), math.cos(theta)
@@ -46,6 +47,7 @@ def lwr_theta_dot(model: TaskModel, rows: np.ndarray) -> ThetaDotModel:
     query = np.empty((1, 5))
 
     def predict(state: np.ndarray, u: float) -> StepPrediction:
+        """The LWR model's theta_dot[k+1] at (state, u), its gradient and relative support."""
         query[0, :4], query[0, 4] = state, u
         fit = estimator.local_fit(query)
         grad = fit.gradient[0].copy()

@@ -82,8 +82,8 @@ def sensitivities(grads: np.ndarray, accel_jacobian: np.ndarray) -> np.ndarray:
     linearisation, theta_dot'[k+1] = g . (theta', theta_dot', x', x_dot')[k] + g_u u'[k] and
     theta'[k+1] = theta'[k] + h/2 (theta_dot'[k] + theta_dot'[k+1]): a unit lower-triangular
     banded linear system in (theta_dot'[1], theta'[1], theta_dot'[2], ...), solved for all
-    parameters at once by LAPACK's triangular banded solve (dtbtrs; scipy's solve_banded
-    factorises the band first and took 4 times as long) instead of a matrix product per frame.
+    parameters at once by LAPACK's triangular banded solve (dtbtrs: scipy's solve_banded would
+    factorise the band first) instead of a matrix product per frame.
     """
     n, p = accel_jacobian.shape
     h = FRAME_DT

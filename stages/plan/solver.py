@@ -28,6 +28,7 @@ def optimise_knots(
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
     def evaluate(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals and Jacobian at q, computed once for the solver's two calls at q."""
         key = q.tobytes()
         if key not in cache:
             cache.clear()
@@ -35,25 +36,24 @@ def optimise_knots(
         return cache[key]
 
     def residuals(q: np.ndarray) -> np.ndarray:
+        """The residuals at q."""
         return evaluate(q)[0]
 
     def jacobian(q: np.ndarray) -> np.ndarray:
+        """The Jacobian at q."""
         return evaluate(q)[1]
 
     # x_scale 1, a trust region of the same size for every knot: the knots are one quantity
     # (the hand's acceleration, one bound). Scaling by the Jacobian's columns (Moré's "jac")
-    # shrinks the steps of the knots with large columns, on a long horizon the early ones,
-    # whose effect accumulates over all later frames: 36 evaluations instead of 22 at 300
-    # frames, 19 instead of 16 for the nonparametric plan, about the same at 47-77 frames.
-    # ftol 1e-6 (scipy: 1e-8): the last evaluations changed the cost by less than that
-    # relative amount (measured: 2e-7 on the two-pump problem, 1e-8 on the others; the hand
-    # acceleration by at most 0.011 m/s^2), and cost 5 of 49 on the two-pump problem.
+    # would shrink the steps of the knots with large columns, on a long horizon the early ones,
+    # whose effect accumulates over all later frames, and slow the solver down.
+    # ftol 1e-6 (scipy: 1e-8): the evaluations that the tighter tolerance adds change the cost
+    # by less than that relative amount and the hand acceleration by a negligible one.
     options = {"jac": jacobian, "x_scale": 1.0, "ftol": 1e-6}
     start, evaluations = np.clip(knots0, -bound, bound), 0
     if unbounded_first:
-        # MINPACK iterates in compiled code: on the two-pump problem (0.2 ms per evaluation)
-        # trf's own Python, about 0.19 ms per iteration, was as much again (measured: 17.5 ms
-        # with trf alone, 10.0 ms with "lm", 42 evaluations against 44, the same optimum).
+        # MINPACK iterates in compiled code: on a problem that evaluates fast, trf's own Python
+        # per iteration costs as much as an evaluation, and "lm" reaches the same optimum.
         free = least_squares(residuals, start, method="lm", max_nfev=max_iterations, **options)
         evaluations = int(free.nfev)
         if np.all(np.abs(free.x) <= bound):

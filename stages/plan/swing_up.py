@@ -18,8 +18,10 @@ from stages.vocabulary import Plan, Target, TaskModel
 
 
 def catch_exceeded(problem: PlanProblem, knots: np.ndarray, settings: PlannerSettings) -> bool:
-    """Whether the balance controller's catch of the hand these knots hand over
-    (`settings.catch_response`) leaves the workspace less its margin."""
+    """Whether the catch of the hand these knots hand over leaves the workspace less its margin.
+
+    The catch is the balance controller's (`settings.catch_response`).
+    """
     if not settings.catch_response:
         return False
     hand = rollout(problem.predict, problem.start, problem.hand_basis @ knots).states[-1, 2:]
@@ -39,21 +41,18 @@ def plan_swing_up(
     `last_accel` the hand motion of the last trial, for the step trust region.
     """
     # One BLAS thread: the planner's factorisations and products are of small or tall, thin
-    # matrices, which threads do not speed up, and with 2 threads per process on 2 busy cores
-    # (a sweep's 2 workers) each took 20-100 times longer (measured: an SVD of 1804 x 51, 5 ms
-    # single-threaded, 0.48 s with 2; a whole 300-frame plan on a loaded machine took
-    # 280-310 ms with only the solver limited, 87 ms with all of it).
+    # matrices, which threads do not speed up, and with more threads than free cores (a
+    # sweep's workers on a busy machine) each of them is many times slower.
     with _blas_threads().limit(limits=1, user_api="blas"):
         # The catch term (`catch_response`) only once the plan without it would run the catch
         # out of the workspace: a minimum without it that keeps the catch inside is one with it
-        # (the term is zero there), and the stiff term met on the way held the solver along its
-        # boundary (measured: the nonparametric plan's first steps took the catch to 0.77 m,
-        # then 42 evaluations and 146 ms instead of 14 and 49 ms, the same optimum).
+        # (the term is zero there), and the stiff term met on the way holds the solver along its
+        # boundary, to the same optimum in several times the evaluations.
         problem = plan_problem(model, target, start, replace(settings, catch_response=()),
                                rows, last_accel)
         # Unbounded first only for Eq. 1, which holds everywhere: MINPACK's first trust region
-        # is 100 times the knots' size, and sent the nonparametric plan's queries far from the
-        # data (measured: 49 evaluations and 203 ms instead of 14 and 59 ms, the same optimum).
+        # is 100 times the knots' size, and sends the nonparametric plan's queries far from the
+        # data, to the same optimum in several times the evaluations.
         unbounded_first = model.kind == "parametric"
         knots, cost, iterations = optimise_knots(problem.system, problem.seed,
                                                  settings.accel_limit, settings.max_iterations,
@@ -88,5 +87,5 @@ def imitation_plan(target: Target) -> Plan:
 
 @functools.cache
 def _blas_threads() -> ThreadpoolController:
-    """The process's BLAS thread pools (found once: a lookup costs about 0.4 ms)."""
+    """The process's BLAS thread pools, found once: a lookup is slow next to a plan."""
     return ThreadpoolController()

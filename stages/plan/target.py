@@ -23,20 +23,18 @@ def paced_swing(demo: Demonstration, c: float) -> tuple[np.ndarray, np.ndarray]:
     The paper multiplies the demonstrated pendulum velocity at time t by 1 + c t / T (T the
     swing-up's length). Scaling the velocities alone, or integrating the scaled velocities into
     new angles, asks for states no swing can have: the angle runs past upright while the
-    velocity there grows by 1 + c (measured on the two-pump demonstration at c = 0.1: the plan's
-    best compromise ended with half the demonstrated velocity, lower than at c = 0). Here the
-    demonstrated path is kept and the clock along it changes: the target at time t is the
-    demonstration at tau(t) = t + c t^2 / (2 T), so every velocity, the pendulum's and the hand's,
-    is the demonstrated one times tau'(t) = 1 + c t / T, and the swing-up ends in the
-    demonstrated transition state, earlier (c > 0, with more energy) or later (c < 0, less). The
-    pace is exact and the swing-up ends on the frame nearest to tau = T, up to half a frame
-    short of the transition or past it (into the demonstrator's recorded catch), so the target
-    moves with c continuously between changes of horizon. (A pace rounded to end exactly on a
-    frame made c a step function: on the drag robot, seed 3, c = 0.52-0.56 gave one target,
-    which undershot, and 0.565-0.60 another, which overshot; the search could not succeed.)
-    Angles and positions between the samples follow cubic Hermite splines through the
-    demonstrated velocities; the hand's acceleration is the demonstrated one times tau'^2 plus
-    its velocity times tau''.
+    velocity there grows by 1 + c, and the plan's best compromise can end with less energy than
+    at c = 0. Here the demonstrated path is kept and the clock along it changes: the target at
+    time t is the demonstration at tau(t) = t + c t^2 / (2 T), so every velocity, the pendulum's
+    and the hand's, is the demonstrated one times tau'(t) = 1 + c t / T, and the swing-up ends
+    in the demonstrated transition state, earlier (c > 0, with more energy) or later (c < 0,
+    less). The pace is exact and the swing-up ends on the frame nearest to tau = T, up to half a
+    frame short of the transition or past it (into the demonstrator's recorded catch), so the
+    target moves with c continuously between changes of horizon. (A pace rounded to end exactly
+    on a frame would make c a step function, and a binary search on it could jump from a target
+    that undershoots straight to one that overshoots.) Angles and positions between the samples
+    follow cubic Hermite splines through the demonstrated velocities; the hand's acceleration is
+    the demonstrated one times tau'^2 plus its velocity times tau''.
     """
     if not c:
         return demo.swing_states.copy(), demo.swing_accel.copy()

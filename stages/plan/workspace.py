@@ -10,8 +10,8 @@ def stopping_point(states: np.ndarray, braking_accel: float) -> tuple[np.ndarray
 
     x + x_dot |x_dot| / (2 a). The plan keeps this point, not only the hand, inside the
     workspace: at the transition the balance controller takes over a moving hand, and a hand
-    planned to arrive near the limit at speed runs into it (measured: nonparametric plans ended
-    0.45 m out at 2-3 m/s, which no controller within the acceleration limit can stop).
+    planned to arrive near the limit at speed runs into it, and no controller within the
+    acceleration limit can stop it.
     """
     x, x_dot = states[:, 2], states[:, 3]
     return x + x_dot * np.abs(x_dot) / (2 * braking_accel), np.abs(x_dot) / braking_accel

@@ -43,7 +43,8 @@ def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
 
     With a servo model the gain has three more entries, on a[k-1], a[k-2], u[k-1] (unweighted).
     """
-    import control  # here, not at the top: it takes about 1 s to import, the other stages none
+    # Imported here: python-control is slow to import and only the balance fit needs it.
+    import control
 
     a, b = balance_system(np.asarray(coefficients, dtype=float), servo=servo)
     weights = np.diag([*q, 0.0, 0.0, 0.0][: a.shape[0]])
@@ -52,9 +53,10 @@ def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
 
 
 def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
-    """The hand's position over `frames` frames of a catch by the balance policy (Eq. 3 closed
-    by Eq. 5), from a unit hand offset (column 0) and a unit hand velocity (column 1) with the
-    pendulum upright and at rest and the servo at rest: (frames, 2).
+    """The hand's position over `frames` frames of a catch by the balance policy: (frames, 2).
+
+    The catch is Eq. 3 closed by Eq. 5, from a unit hand offset (column 0) and a unit hand
+    velocity (column 1) with the pendulum upright and at rest and the servo at rest.
 
     The closed loop is linear, so a catch of the hand handed over at (x, x_dot) takes it to
     `response @ (x, x_dot)`, plus the part of where the pendulum arrives (which Δθ moves, and
@@ -77,8 +79,11 @@ def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
 
 def fit_balance(data: BalanceData, q: list[float], r: float,
                 servo: np.ndarray | None = None) -> BalancePolicy:
-    """§5: fit Eq. 3 to balancing data by linear regression, then design the Eq. 5 policy for
-    the robot's servo (`fit_servo`; None: a hand that does what it is told)."""
+    """§5: Eq. 3 fitted to balancing data by linear regression, and its Eq. 5 policy.
+
+    The policy is designed for the robot's servo (`stages.fit.fit_servo`; None: a hand that
+    does what it is told).
+    """
     features = np.column_stack([data.states[:-1], data.accel[:-1]])
     coefficients = linear_coefficients(features, data.states[1:, 1])
     return BalancePolicy(coefficients=coefficients, gain=balance_gain(coefficients, q, r, servo),

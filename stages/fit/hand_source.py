@@ -11,15 +11,13 @@ HAND_SOURCES = ("commands", "encoders")  # what a training row's u can be
 
 def hand_source(record: TrialRecord, lam: float | None, after_plan_s: float, angle_at: str,
                 window: int, ratio: float) -> tuple[str, dict[str, float]]:
-    """Beyond the paper (model.hand_from = auto): what the task model's u is, chosen on the
-    first trial. The paper's commanded acceleration unless Eq. 1 fitted with it leaves more
-    than `ratio` times the residual it leaves fitted with the hand's own (encoder)
-    acceleration, i.e. unless the servo's lag is more than the model can absorb; then the
-    encoders', the plan driving the hand through the identified servo (`fit_servo`). Returns
-    the choice and both residuals (rad/s).
+    """What the task model's u is, chosen on the first trial: (source, both residuals).
 
-    Measured on trial 1: 0.89-1.36 times on the paper's robot (seeds 0-9), 3.1-8.7 on the
-    drawn plants whose servo lag (0.038-0.040 s) kept Eq. 1 on the commands undershooting.
+    Beyond the paper (model.hand_from = auto): the paper's commanded acceleration unless
+    Eq. 1 fitted with it leaves more than `ratio` times the residual it leaves fitted with the
+    hand's own (encoder) acceleration, i.e. unless the servo's lag is more than the model can
+    absorb; then the encoders', the plan driving the hand through the identified servo
+    (`stages.fit.fit_servo`). The residuals are in rad/s.
     """
     residuals = {source: eq1_residual(training_rows(record, 1, lam, after_plan_s, source),
                                       angle_at, window) for source in HAND_SOURCES}

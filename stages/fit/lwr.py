@@ -58,6 +58,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
 
     def __init__(self, bandwidths: tuple[float, ...] = (1.0,), periodic: tuple[int, ...] = (),
                  ridge: float = 1e-3, cutoff: float = 4.0, affine_in: int | None = None):
+        """Store the hyperparameters as given (scikit-learn's rule: `fit` checks them)."""
         self.bandwidths = bandwidths
         self.periodic = periodic
         self.ridge = ridge
@@ -137,8 +138,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         return self
 
     def _candidates(self, queries: np.ndarray) -> tuple[np.ndarray, ...]:
-        """The stored points a query may weigh: their used inputs (Q|1, K, d), targets,
-        angles' sin and cos, and a validity mask (Q, K) (None: all valid).
+        """The stored points a query may weigh, with their targets and a validity mask.
+
+        Their used inputs (Q|1, K, d), targets, angles' sin and cos, and the mask (Q, K)
+        (None: all valid).
 
         A database of at most BRUTE_FORCE_POINTS offers all its points to every query, as
         arrays shared by all queries (the cutoff is applied exactly afterwards either way):

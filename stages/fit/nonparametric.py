@@ -51,6 +51,7 @@ def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def local_model(model: TaskModel, rows: np.ndarray) -> LocallyWeightedRegression:
     """The fitted LWR estimator of a nonparametric task model on its training rows."""
+    # Imported here: stages.fit.lwr imports scikit-learn, slow to import and not needed for Eq. 1.
     from stages.fit.lwr import LocallyWeightedRegression
 
     inputs, targets = lwr_data(rows)
@@ -69,9 +70,8 @@ def affine_input(local_form: str | None) -> int | None:
     A generic assumption about a mechanical system driven by a force or acceleration (its
     response is affine in the drive, with a gain that depends on the state), not Eq. 1: a
     local linear model takes the hand's effect as the same wherever its neighbours are,
-    and beyond the data, where the planner goes, that is wrong (measured: replaying the next
-    trial's commands, the energy at the transition came out 0.86 of the full swing's 2 off
-    with local linear models and 0.43 with control-affine ones, against 0.16 for Eq. 1).
+    and beyond the data, where the planner goes, that is wrong: it mispredicts the energy
+    the next trial's commands bring at the transition more than a control-affine one does.
     """
     if local_form in (None, "linear"):
         return None
@@ -82,6 +82,7 @@ def affine_input(local_form: str | None) -> int | None:
 
 def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskModel:
     """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7)."""
+    # Imported here: stages.fit.lwr imports scikit-learn, slow to import and not needed for Eq. 1.
     from stages.fit.lwr import tune_bandwidths
 
     inputs, targets = lwr_data(rows)

@@ -20,9 +20,9 @@ def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.n
 
     "frame_start" is the paper's literal theta_k. "mid_frame" is theta_k + dt theta_dot_k / 2:
     at 60 Hz the fast upswing moves theta by up to 0.17 rad in a frame, and the start-of-frame
-    angle biases the regression (measured here: the gravity and hand coefficients come out
-    10% apart when fitted separately, 5% apart at mid-frame), which the planner's sensitivity
-    near upright turns into overshoot.
+    angle biases the regression (the gravity and hand coefficients, one a2 in Eq. 1, come out
+    further apart when fitted separately), which the planner's sensitivity near upright turns
+    into overshoot.
     """
     if angle_at == "mid_frame":
         return theta + 0.5 * FRAME_DT * theta_dot
@@ -35,10 +35,9 @@ def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarra
     Summing theta_dot[m+1] - theta_dot[m] = -a1 theta_dot[m] + a2 f[m] over frames k..k+w-1
     gives theta_dot[k+w] - theta_dot[k] = -a1 (theta[k+w] - theta[k]) / dt + a2 sum f[m]. The
     regressors then come from angles and the exact commands, not from estimated velocities,
-    whose noise biases a one-step regression on them (errors in variables: measured here, a1
-    came out 0.034 and a2 2% low); the longer sum also averages the noise of the target
-    (seeds 0-9 succeed by trial 3 for 9 of 10 with 6 frames, 7 of 10 with 1). Windows never
-    cross a gap (a left-out frame) or a trial boundary.
+    whose noise biases a one-step regression on them (errors in variables); the longer sum
+    also averages the noise of the target. Windows never cross a gap (a left-out frame) or a
+    trial boundary.
     """
     gravity_term = _gravity_term(rows, angle_at)
     regressors, targets = [], []
@@ -61,8 +60,10 @@ def _gravity_term(rows: np.ndarray, angle_at: str) -> np.ndarray:
 
 def eq1_regression_data(rows: np.ndarray, angle_at: str, window: int
                         ) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 1's regressors and targets on `window`-frame sums, one-frame ones where the rows
-    hold too few whole windows."""
+    """Eq. 1's regressors and targets on `window`-frame sums (see `window_sums`).
+
+    One-frame sums where the rows hold too few whole windows.
+    """
     features, targets = window_sums(rows, angle_at, window)
     if len(targets) < 2:
         features, targets = window_sums(rows, angle_at, 1)
@@ -78,8 +79,10 @@ def fit_parametric(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 
 
 
 def eq1_residual(rows: np.ndarray, angle_at: str = "mid_frame", window: int = 6) -> float:
-    """RMS residual (rad/s) of Eq. 1's regression on `window`-frame sums: what it leaves
-    unexplained in the rows (`fit_parametric`'s fit)."""
+    """RMS residual (rad/s) of Eq. 1's regression on `window`-frame sums of the rows.
+
+    What `fit_parametric`'s fit leaves unexplained in the rows.
+    """
     features, targets = eq1_regression_data(rows, angle_at, window)
     if len(targets) < 2:
         return float("nan")

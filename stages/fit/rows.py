@@ -11,8 +11,7 @@ from stages.vocabulary import FRAME_DT, TrialRecord
 # theta, theta_dot at frame k+1.
 ROW_COLUMNS = ("trial", "frame", "theta", "theta_dot", "x", "x_dot", "u", "theta_next",
                "theta_dot_next")
-
-
+# The indices of the columns the fits read.
 TRIAL, FRAME, THETA_K, THETA_DOT_K, U_K, THETA_NEXT, THETA_DOT_NEXT = 0, 1, 2, 3, 6, 7, 8
 
 

@@ -13,9 +13,8 @@ def fit_servo(records: list[TrialRecord]) -> np.ndarray | None:
     u the commanded and a the realised hand acceleration per frame, by least squares over the
     open-loop frames of the trials so far (away from the workspace limits); None without data.
     The balance controller (Eq. 5) is designed with it: Eq. 3 was fitted to a human hand that
-    does what it means to, the robot's hand lags its commands (measured: at 0.03 s of actuator
-    lag the catch ran the hand into its workspace limit, at 0.015 s the same states were
-    caught within 0.2 m).
+    does what it means to, the robot's hand lags its commands, and a catch designed without
+    the lag can run the hand into its workspace limit.
     """
     rows, targets = [], []
     for record in records:
@@ -33,8 +32,10 @@ def fit_servo(records: list[TrialRecord]) -> np.ndarray | None:
 
 
 def plannable_servo(servo: np.ndarray | None) -> list[float] | None:
-    """The servo model if the planner can drive the hand through it: stable (both poles inside
-    the unit circle), or None."""
+    """The servo model if the planner can drive the hand through it, or None.
+
+    It can if the model is stable: both poles inside the unit circle.
+    """
     if servo is None:
         return None
     p1, p2, _, _ = servo

@@ -12,6 +12,7 @@ from stages.ingest.smoothing import smooth
 from stages.task import in_capture_region
 from stages.vocabulary import Demonstration, InputError
 
+# The shortest swing-up (s) accepted as a demonstration.
 MIN_SWING_S = 0.3
 
 

@@ -72,6 +72,7 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float,
     kick_s, energy_gain, centre_kp, centre_kv = 0.2, 40.0, 10.0, 6.0
 
     def accel(t: float, s: np.ndarray) -> float:
+        """The human's hand acceleration at time t in state s: kick, then pump and centre."""
         theta, theta_dot, x, x_dot = s
         if t < kick_s:
             return kick_sign * accel_max * np.sin(np.pi * t / kick_s)
@@ -80,6 +81,7 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float,
         return pump - centre_kp * x - centre_kv * x_dot
 
     def captured(t: float, s: np.ndarray) -> float:
+        """The integration's stop event: zero `CAPTURE_MARGIN` inside the capture region."""
         return capture_depth(s, *capture) - CAPTURE_MARGIN
 
     captured.terminal = True
@@ -93,8 +95,9 @@ def energy_swing_up(length: float, accel_max: float, kick_sign: float,
 
 def design_swing_up(pumps: int, length: float, hand_range: float,
                     capture: tuple[float, float], pump_accel: float | None = None):
-    """The human's swing-up with `pumps` half swings before the final rise to theta = 0,
-    ending inside the `capture` region (angle [rad], angular velocity [rad/s]).
+    """The human's swing-up with `pumps` half swings before the final rise to theta = 0.
+
+    It ends inside the `capture` region (angle [rad], angular velocity [rad/s]).
 
     With `pump_accel` None the human pumps as hard as the asked number of pumps allows: the
     largest pumping acceleration (from a fixed grid, so the result is deterministic) that gives
@@ -188,6 +191,7 @@ def demonstrate_balancing(
     pushes = rng.normal(0.0, push_std, int(np.ceil(duration / push_every)))
 
     def wavering(time: float, s: np.ndarray) -> np.ndarray:
+        """The balanced pendulum's dynamics with the hand's smooth random wavering on top."""
         wobble = amplitude * np.sum(np.sin(2 * np.pi * freq * time + phase))
         return point_mass_dynamics(s, float(-gain @ s) + wobble, length)
 

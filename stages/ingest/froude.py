@@ -10,8 +10,10 @@ from stages.vocabulary import FRAME_DT
 
 def froude_rescaled(t: np.ndarray, theta: np.ndarray, x: np.ndarray, length_ratio: float,
                     lam: float | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Times, states and hand accelerations of a swing-up moved to a pendulum `length_ratio`
-    times as long (§7: a demonstration with another pendulum), sampled at 60 Hz.
+    """Times, states and hand accelerations of a swing-up moved to a longer or shorter pendulum.
+
+    The pendulum is `length_ratio` times as long (§7: a demonstration with another
+    pendulum), and the result is sampled at 60 Hz.
 
     Froude scaling keeps Eq. 1's dynamics, theta_ddot = (g sin theta + x_ddot cos theta) / l,
     unchanged for l -> r l: time stretches by sqrt(r), hand positions by r, angles stay, so

@@ -8,6 +8,7 @@ import numpy as np
 
 from stages.vocabulary import FRAME_DT, InputError
 
+# The columns a recording must have (others are ignored).
 COLUMNS = ("t", "theta", "x")
 
 

@@ -21,7 +21,7 @@ def braking_envelope(position: float, velocity: float, limit: float, accel_limit
     a = accel_limit
 
     def highest(p: float, v: float) -> float:
-        # Largest u keeping the furthest point of the motion towards +limit at or below it.
+        """The largest u keeping the motion's furthest point towards +limit at or below it."""
         coast = p + 0.5 * h * v - limit  # where the frame ends if it ends at rest, minus limit
         if coast <= 0.0:  # still moving out after the frame: its stopping point is the bound
             v1 = 0.5 * (math.sqrt((a * h) ** 2 - 8.0 * a * coast) - a * h)

@@ -10,9 +10,8 @@ with the known hand acceleration whatever the pendulum does, and the pendulum's 
 dynamics depend on the hand only through that acceleration, so with block-diagonal process
 and measurement noise the covariance stays block-diagonal and the filter is exactly two
 2-state filters: an extended Kalman filter for (theta, theta_dot) and a linear one for
-(x, x_dot). filterpy's generic unscented filter on numpy arrays took most of a trial's time
-(about 0.13 of 0.15 s per trial, against 10 ms of physics); filterpy still gives the process
-noise (`Q_discrete_white_noise`).
+(x, x_dot). A generic filter on numpy arrays (filterpy's) would cost many times a trial's
+physics; filterpy still gives the process noise (`Q_discrete_white_noise`).
 """
 
 from __future__ import annotations

@@ -77,6 +77,7 @@ class MassServo(HandServo):
         slider_q, slider_v = self.world.addresses()[:2]
 
         def control(accel: float, position: float, velocity: float) -> float:
+            """The slider force for the reference (accel, position, velocity)."""
             return (mass * accel + kp * (position - float(qpos[slider_q]))
                     + kv * (velocity - float(qvel[slider_v])))
 

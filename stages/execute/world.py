@@ -114,9 +114,11 @@ class World:
     def __init__(self, model: mujoco.MjModel, source: str = "robot MJCF", slider: str = SLIDER,
                  hinge: str = HINGE, actuator: str | None = ACTUATOR,
                  workspace: float | None = None, accel_limit: float | None = None) -> None:
-        """Wrap a compiled model with its slide joint `slider`, hinge `hinge` and the slider's
-        actuator (`actuator`, or None: the only one on the slider); `source` names it in
-        errors. The workspace and acceleration limit default to the model's (see `FORCE_SHARE`).
+        """Wrap a compiled model with its slide joint, hinge and the slider's actuator.
+
+        The joints are `slider` and `hinge`, the actuator `actuator` (or None: the only one on
+        the slider); `source` names the model in errors. The workspace and acceleration limit
+        default to the model's (see `FORCE_SHARE`).
         """
         self.model = model
         self.data = mujoco.MjData(model)
@@ -277,8 +279,10 @@ class World:
         return float(FORCE_SHARE * min(limits) / moving_mass)
 
     def addresses(self) -> tuple[int, int, int, int, int]:
-        """Indices into qpos, qvel and ctrl for code that reads them every physics step:
-        (slider qpos, slider qvel, hinge qpos, hinge qvel, hand actuator)."""
+        """Indices into qpos, qvel and ctrl for code that reads them every physics step.
+
+        In order: slider qpos, slider qvel, hinge qpos, hinge qvel, hand actuator.
+        """
         return (int(self._slider_q), int(self._slider_v), int(self._hinge_q),
                 int(self._hinge_v), int(self._actuator))
 
@@ -372,8 +376,10 @@ def model_path(robot: RobotSettings) -> Path:
 
 
 def build_world(robot: RobotSettings) -> World:
-    """Compile the robot's MJCF into a World: the user's file (`robot.path`) or the one built
-    from the config."""
+    """Compile the robot's MJCF into a World.
+
+    The MJCF is the user's file (`robot.path`) or the one built from the config.
+    """
     hand = robot.hand
     if not robot.path:
         return World(mujoco.MjModel.from_xml_string(robot_mjcf(robot)),
@@ -389,9 +395,11 @@ def build_world(robot: RobotSettings) -> World:
 
 
 def pendulum_length(robot: RobotSettings, world: World | None = None) -> float:
-    """The robot's pendulum as the project idealises it (§3, Eq. 1's l): the Kalman filter's
-    `robot.estimator.length_m`, or the model's I / (m l_c) where that is null (from `world`,
-    the robot's own, if given)."""
+    """The robot's pendulum length as the project idealises it (§3, Eq. 1's l).
+
+    The Kalman filter's `robot.estimator.length_m`, or the model's I / (m l_c) where that is
+    null (from `world`, the robot's own, if given).
+    """
     if robot.estimator.length_m is not None:
         return float(robot.estimator.length_m)
     return (world or build_world(robot)).pendulum_effective_length()

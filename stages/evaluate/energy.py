@@ -12,9 +12,11 @@ from stages.vocabulary import GRAVITY, Evaluation, TrialRecord
 
 
 def excess_energy_at_switch(record: TrialRecord, pendulum_length: float) -> float:
-    """The pendulum's energy per unit inertia at the balance controller's takeover above what
-    brings it to rest upright, (theta_dot^2 / 2 - g/l (1 - cos theta)) for the idealised
-    pendulum of length `pendulum_length` (§3, the estimator's). > 0: it would pass upright."""
+    """The pendulum's energy at the balance controller's takeover above what brings it upright.
+
+    Per unit inertia, theta_dot^2 / 2 - g/l (1 - cos theta) for the idealised pendulum of
+    length `pendulum_length` (§3, the estimator's). > 0: it would pass upright.
+    """
     theta, theta_dot = record.true_states[record.switch_frame, :2]
     upright = (1.0 - np.cos(wrap_angle(float(theta)))) * GRAVITY / pendulum_length
     return 0.5 * float(theta_dot) ** 2 - upright
@@ -26,13 +28,12 @@ def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle:
 
     Only the motion before the hand first touched its workspace limit counts: after that the
     pendulum falls uncontrolled, and whether the fall goes over the top depends on differences
-    far below anything the learner sets (measured: two plans 1e-11 apart, the same until 0.06 s
-    after the hit, 1 rad apart 2 s later, one of them over the top). When the balance
-    controller took over and lost the pendulum without it going over the top, and
-    `pendulum_length` is given, the energy at the takeover says which way
+    far below anything the learner sets (plans that differ in rounding alone can fall either
+    way). When the balance controller took over and lost the pendulum without it going over
+    the top, and `pendulum_length` is given, the energy at the takeover says which way
     (`excess_energy_at_switch`): a catch of a pendulum arriving too fast runs the hand into the
-    limit as surely as one arriving too slow, and counting it as short of energy sent the search
-    the wrong way (drawn plants, robustness study).
+    limit as surely as one arriving too slow, and counting it as short of energy would send the
+    search the wrong way.
     """
     if evaluation.outcome == "overshoot":
         return -1.0

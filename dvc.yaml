@@ -45,6 +45,11 @@ stages:
       - stages/vocabulary.py
       - stages/task.py
       - stages/ingest/__init__.py
+      - stages/ingest/recording.py
+      - stages/ingest/smoothing.py
+      - stages/ingest/froude.py
+      - stages/ingest/demonstration.py
+      - stages/ingest/balancing.py
       - stages/execute/world.py
       - outputs/demo
     params:
@@ -74,6 +79,7 @@ stages:
         - stages/task.py
         - stages/fit
         - stages/ingest/__init__.py
+        - stages/ingest/smoothing.py  # the training rows' offline smoothing
         - outputs/ingest/balancing.npz
         - outputs/trials/${item.prev}/database.npz
         - outputs/trials/${item.prev}/learner.json

@@ -44,17 +44,50 @@ stages:
     - stages/__init__.py
     - stages/bounds.py
     - stages/evaluate/__init__.py
+    - stages/evaluate/adjust.py
+    - stages/evaluate/energy.py
+    - stages/evaluate/evaluation.py
     - stages/evaluate/options.py
+    - stages/evaluate/search.py
+    - stages/evaluate/stall.py
     - stages/execute/__init__.py
+    - stages/execute/envelope.py
     - stages/execute/estimator.py
     - stages/execute/robot.py
+    - stages/execute/servos.py
+    - stages/execute/trial.py
+    - stages/execute/vision.py
     - stages/execute/world.py
     - stages/fit/__init__.py
+    - stages/fit/balance.py
+    - stages/fit/hand_source.py
     - stages/fit/lwr.py
+    - stages/fit/nonparametric.py
     - stages/fit/options.py
+    - stages/fit/parametric.py
+    - stages/fit/regression.py
+    - stages/fit/rows.py
+    - stages/fit/servo.py
+    - stages/fit/task_model.py
     - stages/ingest/__init__.py
+    - stages/ingest/balancing.py
+    - stages/ingest/demonstration.py
     - stages/ingest/demonstrator.py
+    - stages/ingest/froude.py
+    - stages/ingest/recording.py
+    - stages/ingest/smoothing.py
     - stages/plan/__init__.py
+    - stages/plan/hand.py
+    - stages/plan/knots.py
+    - stages/plan/predictors.py
+    - stages/plan/problem.py
+    - stages/plan/rollout.py
+    - stages/plan/settings.py
+    - stages/plan/solver.py
+    - stages/plan/support.py
+    - stages/plan/swing_up.py
+    - stages/plan/target.py
+    - stages/plan/workspace.py
     - stages/task.py
     - stages/vocabulary.py
     params:
@@ -85,16 +118,49 @@ stages:
     - stages/__init__.py
     - stages/bounds.py
     - stages/evaluate/__init__.py
+    - stages/evaluate/adjust.py
+    - stages/evaluate/energy.py
+    - stages/evaluate/evaluation.py
     - stages/evaluate/options.py
+    - stages/evaluate/search.py
+    - stages/evaluate/stall.py
     - stages/execute/__init__.py
+    - stages/execute/envelope.py
     - stages/execute/estimator.py
     - stages/execute/robot.py
+    - stages/execute/servos.py
+    - stages/execute/trial.py
+    - stages/execute/vision.py
     - stages/execute/world.py
     - stages/fit/__init__.py
+    - stages/fit/balance.py
+    - stages/fit/hand_source.py
     - stages/fit/lwr.py
+    - stages/fit/nonparametric.py
     - stages/fit/options.py
+    - stages/fit/parametric.py
+    - stages/fit/regression.py
+    - stages/fit/rows.py
+    - stages/fit/servo.py
+    - stages/fit/task_model.py
     - stages/ingest/__init__.py
+    - stages/ingest/balancing.py
+    - stages/ingest/demonstration.py
+    - stages/ingest/froude.py
+    - stages/ingest/recording.py
+    - stages/ingest/smoothing.py
     - stages/plan/__init__.py
+    - stages/plan/hand.py
+    - stages/plan/knots.py
+    - stages/plan/predictors.py
+    - stages/plan/problem.py
+    - stages/plan/rollout.py
+    - stages/plan/settings.py
+    - stages/plan/solver.py
+    - stages/plan/support.py
+    - stages/plan/swing_up.py
+    - stages/plan/target.py
+    - stages/plan/workspace.py
     - stages/task.py
     - stages/vocabulary.py
     - outputs/demo
@@ -133,16 +199,49 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/adjust.py
+      - stages/evaluate/energy.py
+      - stages/evaluate/evaluation.py
       - stages/evaluate/options.py
+      - stages/evaluate/search.py
+      - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/robot.py
+      - stages/execute/servos.py
+      - stages/execute/trial.py
+      - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/balance.py
+      - stages/fit/hand_source.py
       - stages/fit/lwr.py
+      - stages/fit/nonparametric.py
       - stages/fit/options.py
+      - stages/fit/parametric.py
+      - stages/fit/regression.py
+      - stages/fit/rows.py
+      - stages/fit/servo.py
+      - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/balancing.py
+      - stages/ingest/demonstration.py
+      - stages/ingest/froude.py
+      - stages/ingest/recording.py
+      - stages/ingest/smoothing.py
       - stages/plan/__init__.py
+      - stages/plan/hand.py
+      - stages/plan/knots.py
+      - stages/plan/predictors.py
+      - stages/plan/problem.py
+      - stages/plan/rollout.py
+      - stages/plan/settings.py
+      - stages/plan/solver.py
+      - stages/plan/support.py
+      - stages/plan/swing_up.py
+      - stages/plan/target.py
+      - stages/plan/workspace.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/balancing.npz
@@ -180,16 +279,49 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/adjust.py
+      - stages/evaluate/energy.py
+      - stages/evaluate/evaluation.py
       - stages/evaluate/options.py
+      - stages/evaluate/search.py
+      - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/robot.py
+      - stages/execute/servos.py
+      - stages/execute/trial.py
+      - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/balance.py
+      - stages/fit/hand_source.py
       - stages/fit/lwr.py
+      - stages/fit/nonparametric.py
       - stages/fit/options.py
+      - stages/fit/parametric.py
+      - stages/fit/regression.py
+      - stages/fit/rows.py
+      - stages/fit/servo.py
+      - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/balancing.py
+      - stages/ingest/demonstration.py
+      - stages/ingest/froude.py
+      - stages/ingest/recording.py
+      - stages/ingest/smoothing.py
       - stages/plan/__init__.py
+      - stages/plan/hand.py
+      - stages/plan/knots.py
+      - stages/plan/predictors.py
+      - stages/plan/problem.py
+      - stages/plan/rollout.py
+      - stages/plan/settings.py
+      - stages/plan/solver.py
+      - stages/plan/support.py
+      - stages/plan/swing_up.py
+      - stages/plan/target.py
+      - stages/plan/workspace.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/demonstration.npz
@@ -224,16 +356,49 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/adjust.py
+      - stages/evaluate/energy.py
+      - stages/evaluate/evaluation.py
       - stages/evaluate/options.py
+      - stages/evaluate/search.py
+      - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/robot.py
+      - stages/execute/servos.py
+      - stages/execute/trial.py
+      - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/balance.py
+      - stages/fit/hand_source.py
       - stages/fit/lwr.py
+      - stages/fit/nonparametric.py
       - stages/fit/options.py
+      - stages/fit/parametric.py
+      - stages/fit/regression.py
+      - stages/fit/rows.py
+      - stages/fit/servo.py
+      - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/balancing.py
+      - stages/ingest/demonstration.py
+      - stages/ingest/froude.py
+      - stages/ingest/recording.py
+      - stages/ingest/smoothing.py
       - stages/plan/__init__.py
+      - stages/plan/hand.py
+      - stages/plan/knots.py
+      - stages/plan/predictors.py
+      - stages/plan/problem.py
+      - stages/plan/rollout.py
+      - stages/plan/settings.py
+      - stages/plan/solver.py
+      - stages/plan/support.py
+      - stages/plan/swing_up.py
+      - stages/plan/target.py
+      - stages/plan/workspace.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/trials/${item.prev}/learner.json
@@ -269,17 +434,50 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/adjust.py
       - stages/evaluate/choice.py
+      - stages/evaluate/energy.py
+      - stages/evaluate/evaluation.py
       - stages/evaluate/options.py
+      - stages/evaluate/search.py
+      - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/robot.py
+      - stages/execute/servos.py
+      - stages/execute/trial.py
+      - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/balance.py
+      - stages/fit/hand_source.py
       - stages/fit/lwr.py
+      - stages/fit/nonparametric.py
       - stages/fit/options.py
+      - stages/fit/parametric.py
+      - stages/fit/regression.py
+      - stages/fit/rows.py
+      - stages/fit/servo.py
+      - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/balancing.py
+      - stages/ingest/demonstration.py
+      - stages/ingest/froude.py
+      - stages/ingest/recording.py
+      - stages/ingest/smoothing.py
       - stages/plan/__init__.py
+      - stages/plan/hand.py
+      - stages/plan/knots.py
+      - stages/plan/predictors.py
+      - stages/plan/problem.py
+      - stages/plan/rollout.py
+      - stages/plan/settings.py
+      - stages/plan/solver.py
+      - stages/plan/support.py
+      - stages/plan/swing_up.py
+      - stages/plan/target.py
+      - stages/plan/workspace.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/demonstration.npz
@@ -322,15 +520,37 @@ stages:
     - stages/__init__.py
     - stages/bounds.py
     - stages/evaluate/__init__.py
+    - stages/evaluate/adjust.py
+    - stages/evaluate/energy.py
+    - stages/evaluate/evaluation.py
     - stages/evaluate/options.py
+    - stages/evaluate/search.py
+    - stages/evaluate/stall.py
     - stages/execute/__init__.py
+    - stages/execute/envelope.py
     - stages/execute/estimator.py
     - stages/execute/robot.py
+    - stages/execute/servos.py
+    - stages/execute/trial.py
+    - stages/execute/vision.py
     - stages/execute/world.py
     - stages/fit/__init__.py
+    - stages/fit/balance.py
+    - stages/fit/hand_source.py
     - stages/fit/lwr.py
+    - stages/fit/nonparametric.py
     - stages/fit/options.py
+    - stages/fit/parametric.py
+    - stages/fit/regression.py
+    - stages/fit/rows.py
+    - stages/fit/servo.py
+    - stages/fit/task_model.py
     - stages/ingest/__init__.py
+    - stages/ingest/balancing.py
+    - stages/ingest/demonstration.py
+    - stages/ingest/froude.py
+    - stages/ingest/recording.py
+    - stages/ingest/smoothing.py
     - stages/task.py
     - stages/vocabulary.py
     - outputs/ingest/demonstration.npz

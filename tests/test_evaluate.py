@@ -20,11 +20,11 @@ pytestmark = pytest.mark.numerics
 
 CAPTURE_ANGLE = 0.5
 DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
-                             min_parameter_change=0.01)
+                             min_parameter_change=0.01, min_plan_change=0.0, candidates={})
 C_SCALING = AdjustSettings("c", initial=0.3, step=0.15, min_height_gain=0.02,
-                           min_parameter_change=0.01, min_plan_change=0.02)
+                           min_parameter_change=0.01, min_plan_change=0.02, candidates={})
 NONE = AdjustSettings("none", initial=0.0, step=0.0, min_height_gain=0.02,
-                      min_parameter_change=0.01)
+                      min_parameter_change=0.01, min_plan_change=0.0, candidates={})
 # The paper's Table 1 (two-pump demonstration, parametric model): trial -> (alpha1, alpha2).
 TABLE_1 = {2: (0.0063, 0.5546), 3: (0.0082, 0.5631), 4: (0.0085, 0.5651), 5: (0.0083, 0.5680)}
 
@@ -239,9 +239,10 @@ def test_the_baseline_records_stalls_without_adjusting():
 
 
 TERMINAL_VELOCITY = AdjustSettings("terminal_velocity", initial=1.0, step=0.5,
-                                   min_height_gain=0.02, min_parameter_change=0.01)
+                                   min_height_gain=0.02, min_parameter_change=0.01,
+                                   min_plan_change=0.0, candidates={})
 AUTO = AdjustSettings("auto", initial=0.0, step=0.0, min_height_gain=0.02,
-                      min_parameter_change=0.01,
+                      min_parameter_change=0.01, min_plan_change=0.0,
                       candidates={"delta_theta": SearchSettings(0.5, 0.2),
                                   "terminal_velocity": SearchSettings(1.0, 0.5),
                                   "c": SearchSettings(0.3, 0.15)})

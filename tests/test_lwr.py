@@ -89,7 +89,8 @@ def test_cross_validation_ranks_an_irrelevant_input_as_irrelevant():
     n = 400
     x = RNG.uniform(-1, 1, (n, 3)) * np.array([3.0, 1.0, 1.0])
     y = np.sin(2 * x[:, 0]) + x[:, 1] + 0.02 * RNG.standard_normal(n)  # input 2 is irrelevant
-    search = BandwidthSearch(multipliers=(0.1, 0.25, 0.5, 1.0, 2.0, np.inf), folds=5, sweeps=2)
+    search = BandwidthSearch(multipliers=(0.1, 0.25, 0.5, 1.0, 2.0, np.inf), folds=5, sweeps=2,
+                             split="shuffled", rule="one_standard_error")
     bandwidths, rmse = tune_bandwidths(x, y, (), 1e-3, search)
     assert np.isinf(bandwidths[2])  # left out
     assert np.isfinite(bandwidths[0]) and bandwidths[0] < 0.5 * x[:, 0].std()  # narrow: relevant
@@ -157,7 +158,8 @@ def test_cross_validation_never_leaves_out_a_required_input():
     n = 300
     x = RNG.uniform(-1, 1, (n, 2))
     y = np.sin(3 * x[:, 0]) + 0.02 * RNG.standard_normal(n)  # input 1 is irrelevant ...
-    search = BandwidthSearch(multipliers=(0.25, 1.0, 4.0, np.inf), folds=5, sweeps=1)
+    search = BandwidthSearch(multipliers=(0.25, 1.0, 4.0, np.inf), folds=5, sweeps=1,
+                             split="shuffled", rule="one_standard_error")
     free, _ = tune_bandwidths(x, y, (), 1e-3, search)
     kept, _ = tune_bandwidths(x, y, (), 1e-3, search, required=np.array([False, True]))
     assert np.isinf(free[1])  # ... and left out when allowed,

@@ -423,7 +423,7 @@ def test_a_run_of_other_code_is_not_reused(tmp_path):
 
 @pytest.mark.slow
 def test_dvc_report_stage_logs_a_config_once(tmp_path):
-    """`python -m pipeline.dvc_stages report` twice on the same outputs: one parent run."""
+    """`python -m pipeline.dvc_report` twice on the same outputs: one parent run."""
     from pipeline.steps.sequence import run_trials
 
     uri = _sqlite(tmp_path)
@@ -431,10 +431,10 @@ def test_dvc_report_stage_logs_a_config_once(tmp_path):
                       "tracking.rerun=false"])
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(config.as_dict(), sort_keys=False))
     run_trials(config, tmp_path / "outputs")
-    status, out, err = _app(["report"], "pipeline.dvc_stages", tmp_path)
+    status, out, err = _app([], "pipeline.dvc_report", tmp_path)
     assert status == 0, err
     assert not [line for line in _lines(out) if line.startswith("skip ")]
-    status, out, err = _app(["report"], "pipeline.dvc_stages", tmp_path)
+    status, out, err = _app([], "pipeline.dvc_report", tmp_path)
     assert status == 0, err
     skips = [line for line in _lines(out) if line.startswith("skip ")]
     assert len(skips) == 1 and str(tmp_path / "outputs") in skips[0], out

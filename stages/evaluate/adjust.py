@@ -28,8 +28,8 @@ class AdjustSettings:
     step: float
     min_height_gain: float
     min_parameter_change: float
-    min_plan_change: float = 0.0
-    candidates: dict[str, SearchSettings] = field(default_factory=dict)
+    min_plan_change: float
+    candidates: dict[str, SearchSettings]
 
     def search(self, name: str) -> SearchSettings:
         """The search settings of task parameter `name`."""

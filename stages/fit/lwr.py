@@ -264,8 +264,8 @@ class BandwidthSearch:
     multipliers: tuple[float, ...]  # candidate bandwidths, in units of each input's spread
     folds: int
     sweeps: int
-    split: str = "shuffled"  # shuffled | contiguous | trials (see `cross_validation_folds`)
-    rule: str = "one_standard_error"  # or "best": the candidate with the best mean score
+    split: str  # shuffled | contiguous | trials (see `cross_validation_folds`)
+    rule: str  # "one_standard_error" or "best": the candidate with the best mean score
 
 
 def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:

@@ -32,10 +32,10 @@ class LocalModelSettings:
     cutoff: float
     oversmoothing: float
     search: BandwidthSearch
-    bandwidths: tuple[float, ...] | None = None  # fixed instead of cross-validated
-    inputs: tuple[str, ...] = LWR_INPUTS  # the candidate inputs; the others are left out
-    required: tuple[str, ...] = ("u",)  # inputs cross-validation may not leave out
-    local_form: str = "control_affine"  # or "linear" (see `affine_input`)
+    bandwidths: tuple[float, ...] | None  # fixed instead of cross-validated
+    inputs: tuple[str, ...]  # the candidate inputs; the others are left out
+    required: tuple[str, ...]  # inputs cross-validation may not leave out
+    local_form: str  # "control_affine" or "linear" (see `affine_input`)
 
 
 def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -22,14 +22,14 @@ class PlannerSettings:
     max_iterations: int
     capture_angle: float
     capture_velocity: float
-    support: DataSupport = DataSupport(weight=0.0, min_relative=0.5)
+    support: DataSupport
     # Trust region on the step from the last executed hand motion: weight on (u - u_last)^2
     # per frame (0: off), so that the plan stays where the last trial gave the model data.
-    step_weight: float = 0.0
+    step_weight: float
     # Where the balance controller's catch takes the hand handed over at the transition:
     # per frame of the catch, the hand's position for a unit hand offset and a unit hand
     # velocity (`stages.fit.catch_hand_response`); empty: not considered.
-    catch_response: tuple[tuple[float, float], ...] = ()
+    catch_response: tuple[tuple[float, float], ...]
 
     @property
     def hand_limit(self) -> float:

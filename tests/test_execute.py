@@ -138,7 +138,7 @@ def test_the_filter_predicts_over_the_delay_with_the_hands_measured_motion(confi
         record = execute(robot, accel, None, settings_for(config), rng_for(config, TRIAL_SEED, 1))
         errors[source] = np.sqrt(np.mean(
             (record.estimated[10:60, 1] - record.true_states[10:60, 1]) ** 2))
-    assert errors["encoders"] < 0.85 * errors["commands"]  # measured: 0.50 against 0.65 rad/s
+    assert errors["encoders"] < 0.85 * errors["commands"]  # the servo's lag, seen at once
 
 
 @pytest.mark.parametrize("delay_steps", [0, 1, 9, 10, 70, 72, 96])

@@ -75,7 +75,7 @@ def test_the_built_robot_given_by_path_is_read_and_followed(config, demo, tmp_pa
     assert world.workspace == config.robot.hand.workspace_m
     assert world.accel_limit == pytest.approx(0.5 * 90.0 / 1.65)
     assert world.pendulum_effective_length() == pytest.approx(0.29, rel=0.01)
-    error = _tracking_error(from_file, demo.swing_accel)  # measured: 1.3 mm (built: 1.4 mm)
+    error = _tracking_error(from_file, demo.swing_accel)  # closer than the built robot's
     assert error < 0.003 and error < _tracking_error(config.robot, demo.swing_accel)
 
 

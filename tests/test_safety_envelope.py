@@ -3,7 +3,7 @@
 Deliberately wrong task models make the planner ask for large motions; the plan and the trial
 the executor runs must keep every commanded acceleration within robot.hand.accel_limit_m_s2 and
 the hand inside robot.hand.workspace_m. MuJoCo's joint limit is soft, so the true hand may press
-into it by its give (measured about 1 mm; it was 4.6 mm before the executor braked in time).
+into it by its give, which the executor's braking keeps to about a millimetre.
 """
 
 from __future__ import annotations

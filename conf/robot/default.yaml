@@ -40,7 +40,7 @@ estimator:
   length_m: 0.29
   # Beyond the paper, on by default: from trial 2 on, calibrate the filter's length on the
   # robot's trials (g dt / a2 of Eq. 1 fitted to them, whichever model the planner uses;
-  # `pipeline.steps.estimator_length`), where that is more than calibrate_tolerance from
+  # `pipeline.steps.fit.estimator_length`), where that is more than calibrate_tolerance from
   # length_m: the designer's length stays unless the trials contradict it beyond the fit's own
   # scatter, since calibrating a right length to that scatter moves marginal catches into the
   # workspace limit (docs/robustness.md).

@@ -47,13 +47,11 @@ stages:
     - stages/evaluate/adjust.py
     - stages/evaluate/energy.py
     - stages/evaluate/evaluation.py
-    - stages/evaluate/options.py
     - stages/evaluate/search.py
     - stages/evaluate/stall.py
     - stages/execute/__init__.py
     - stages/execute/envelope.py
     - stages/execute/estimator.py
-    - stages/execute/robot.py
     - stages/execute/servos.py
     - stages/execute/trial.py
     - stages/execute/vision.py
@@ -63,7 +61,6 @@ stages:
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
-    - stages/fit/options.py
     - stages/fit/parametric.py
     - stages/fit/regression.py
     - stages/fit/rows.py
@@ -76,6 +73,7 @@ stages:
     - stages/ingest/froude.py
     - stages/ingest/recording.py
     - stages/ingest/smoothing.py
+    - stages/options.py
     - stages/plan/__init__.py
     - stages/plan/hand.py
     - stages/plan/knots.py
@@ -88,6 +86,7 @@ stages:
     - stages/plan/swing_up.py
     - stages/plan/target.py
     - stages/plan/workspace.py
+    - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
     params:
@@ -121,13 +120,11 @@ stages:
     - stages/evaluate/adjust.py
     - stages/evaluate/energy.py
     - stages/evaluate/evaluation.py
-    - stages/evaluate/options.py
     - stages/evaluate/search.py
     - stages/evaluate/stall.py
     - stages/execute/__init__.py
     - stages/execute/envelope.py
     - stages/execute/estimator.py
-    - stages/execute/robot.py
     - stages/execute/servos.py
     - stages/execute/trial.py
     - stages/execute/vision.py
@@ -137,7 +134,6 @@ stages:
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
-    - stages/fit/options.py
     - stages/fit/parametric.py
     - stages/fit/regression.py
     - stages/fit/rows.py
@@ -149,6 +145,7 @@ stages:
     - stages/ingest/froude.py
     - stages/ingest/recording.py
     - stages/ingest/smoothing.py
+    - stages/options.py
     - stages/plan/__init__.py
     - stages/plan/hand.py
     - stages/plan/knots.py
@@ -161,6 +158,7 @@ stages:
     - stages/plan/swing_up.py
     - stages/plan/target.py
     - stages/plan/workspace.py
+    - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
     - outputs/demo
@@ -202,13 +200,11 @@ stages:
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
-      - stages/evaluate/options.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
       - stages/execute/envelope.py
       - stages/execute/estimator.py
-      - stages/execute/robot.py
       - stages/execute/servos.py
       - stages/execute/trial.py
       - stages/execute/vision.py
@@ -218,7 +214,6 @@ stages:
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
-      - stages/fit/options.py
       - stages/fit/parametric.py
       - stages/fit/regression.py
       - stages/fit/rows.py
@@ -230,6 +225,7 @@ stages:
       - stages/ingest/froude.py
       - stages/ingest/recording.py
       - stages/ingest/smoothing.py
+      - stages/options.py
       - stages/plan/__init__.py
       - stages/plan/hand.py
       - stages/plan/knots.py
@@ -242,6 +238,7 @@ stages:
       - stages/plan/swing_up.py
       - stages/plan/target.py
       - stages/plan/workspace.py
+      - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/balancing.npz
@@ -282,13 +279,11 @@ stages:
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
-      - stages/evaluate/options.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
       - stages/execute/envelope.py
       - stages/execute/estimator.py
-      - stages/execute/robot.py
       - stages/execute/servos.py
       - stages/execute/trial.py
       - stages/execute/vision.py
@@ -298,7 +293,6 @@ stages:
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
-      - stages/fit/options.py
       - stages/fit/parametric.py
       - stages/fit/regression.py
       - stages/fit/rows.py
@@ -310,6 +304,7 @@ stages:
       - stages/ingest/froude.py
       - stages/ingest/recording.py
       - stages/ingest/smoothing.py
+      - stages/options.py
       - stages/plan/__init__.py
       - stages/plan/hand.py
       - stages/plan/knots.py
@@ -322,6 +317,7 @@ stages:
       - stages/plan/swing_up.py
       - stages/plan/target.py
       - stages/plan/workspace.py
+      - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/demonstration.npz
@@ -359,13 +355,11 @@ stages:
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
-      - stages/evaluate/options.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
       - stages/execute/envelope.py
       - stages/execute/estimator.py
-      - stages/execute/robot.py
       - stages/execute/servos.py
       - stages/execute/trial.py
       - stages/execute/vision.py
@@ -375,7 +369,6 @@ stages:
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
-      - stages/fit/options.py
       - stages/fit/parametric.py
       - stages/fit/regression.py
       - stages/fit/rows.py
@@ -387,6 +380,7 @@ stages:
       - stages/ingest/froude.py
       - stages/ingest/recording.py
       - stages/ingest/smoothing.py
+      - stages/options.py
       - stages/plan/__init__.py
       - stages/plan/hand.py
       - stages/plan/knots.py
@@ -399,6 +393,7 @@ stages:
       - stages/plan/swing_up.py
       - stages/plan/target.py
       - stages/plan/workspace.py
+      - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/trials/${item.prev}/learner.json
@@ -438,13 +433,11 @@ stages:
       - stages/evaluate/choice.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
-      - stages/evaluate/options.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
       - stages/execute/envelope.py
       - stages/execute/estimator.py
-      - stages/execute/robot.py
       - stages/execute/servos.py
       - stages/execute/trial.py
       - stages/execute/vision.py
@@ -454,7 +447,6 @@ stages:
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
-      - stages/fit/options.py
       - stages/fit/parametric.py
       - stages/fit/regression.py
       - stages/fit/rows.py
@@ -466,6 +458,7 @@ stages:
       - stages/ingest/froude.py
       - stages/ingest/recording.py
       - stages/ingest/smoothing.py
+      - stages/options.py
       - stages/plan/__init__.py
       - stages/plan/hand.py
       - stages/plan/knots.py
@@ -478,6 +471,7 @@ stages:
       - stages/plan/swing_up.py
       - stages/plan/target.py
       - stages/plan/workspace.py
+      - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
       - outputs/ingest/demonstration.npz
@@ -519,39 +513,8 @@ stages:
     - pipeline/tracking.py
     - stages/__init__.py
     - stages/bounds.py
-    - stages/evaluate/__init__.py
-    - stages/evaluate/adjust.py
-    - stages/evaluate/energy.py
-    - stages/evaluate/evaluation.py
-    - stages/evaluate/options.py
-    - stages/evaluate/search.py
-    - stages/evaluate/stall.py
-    - stages/execute/__init__.py
-    - stages/execute/envelope.py
-    - stages/execute/estimator.py
-    - stages/execute/robot.py
-    - stages/execute/servos.py
-    - stages/execute/trial.py
-    - stages/execute/vision.py
-    - stages/execute/world.py
-    - stages/fit/__init__.py
-    - stages/fit/balance.py
-    - stages/fit/hand_source.py
-    - stages/fit/lwr.py
-    - stages/fit/nonparametric.py
-    - stages/fit/options.py
-    - stages/fit/parametric.py
-    - stages/fit/regression.py
-    - stages/fit/rows.py
-    - stages/fit/servo.py
-    - stages/fit/task_model.py
-    - stages/ingest/__init__.py
-    - stages/ingest/balancing.py
-    - stages/ingest/demonstration.py
-    - stages/ingest/froude.py
-    - stages/ingest/recording.py
-    - stages/ingest/smoothing.py
-    - stages/task.py
+    - stages/options.py
+    - stages/robot.py
     - stages/vocabulary.py
     - outputs/ingest/demonstration.npz
     - outputs/trials/1/evaluation.json

@@ -1,5 +1,6 @@
-"""swingup pipeline: shared vocabulary, configuration, trial loop, I/O, tracking and entry points.
+"""swingup's orchestration: config, stage settings, the step sequence, files, tracking, CLIs.
 
-Importing this package is cheap: heavy dependencies (MLflow, Rerun, Hydra, MuJoCo) are imported
-lazily by the modules that need them, because every DVC stage is its own process.
+It imports the stages (`stages/`); nothing there imports it. MLflow, Rerun, matplotlib and
+Hydra's composition are imported only by the modules and functions that use them, because
+every DVC stage is its own process.
 """

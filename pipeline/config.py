@@ -19,17 +19,12 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from hydra import compose as hydra_compose
-from hydra import initialize_config_dir
-from hydra.errors import HydraException
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from pipeline.project import PROJECT_ROOT, code_digest, project_commit  # noqa: F401 (until callers move)
 from stages.bounds import NON_NEGATIVE, POSITIVE, SHARE, Bound, at_least, bounded
-from stages.evaluate.options import Strategy, TaskParameter
-from stages.execute.robot import RobotSettings
-from stages.fit.options import (
+from stages.options import (
     AngleAt,
     BandwidthRule,
     FoldSplit,
@@ -37,7 +32,10 @@ from stages.fit.options import (
     LwrInput,
     ModelHand,
     ModelKind,
+    Strategy,
+    TaskParameter,
 )
+from stages.robot import RobotSettings
 from stages.vocabulary import SLOWEST_C, InputError
 
 POSITIVE_OR_INF = bounded(Bound(0.0, low_open=True, infinite_allowed=True))
@@ -489,6 +487,11 @@ def compose_robustness(overrides: list[str] | None = None) -> RobustnessConfig:
 
 def compose_raw(name: str, overrides: list[str] | None = None) -> Any:
     """The config `name` of `conf/` composed by Hydra with the overrides (unvalidated)."""
+    # Hydra's import costs a DVC stage process, which reads params.yaml, half a second for nothing.
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+    from hydra.errors import HydraException
+
     try:
         with initialize_config_dir(str(PROJECT_ROOT / "conf"), version_base="1.3"):
             return hydra_compose(name, overrides=overrides or [])

@@ -7,8 +7,8 @@ from collections.abc import Callable
 
 import mujoco
 
-from stages.execute.robot import RobotSettings
 from stages.execute.world import World
+from stages.robot import RobotSettings
 
 
 class HandServo(ABC):

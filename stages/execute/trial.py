@@ -9,10 +9,10 @@ import numpy as np
 
 from stages.execute.envelope import braking_envelope
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
-from stages.execute.robot import RobotSettings
 from stages.execute.servos import MassServo, ModelServo
 from stages.execute.vision import vision_timing
 from stages.execute.world import World, build_world, pendulum_length
+from stages.robot import RobotSettings
 from stages.task import in_capture_region
 from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from stages.execute.robot import RobotSettings
+from stages.robot import RobotSettings
 from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 
 SLIDER, HINGE, ACTUATOR = "slider", "hinge", "hand_force"  # the built model's names

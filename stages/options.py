@@ -1,4 +1,7 @@
-"""The fit stage's choices, as Enums a config validates: model kind, Eq. 1's angle, LWR forms."""
+"""The choices among the stages' behaviours, as Enums a config validates (`pipeline.config`).
+
+Kept apart from the stages themselves so that validating a config imports none of them.
+"""
 
 from __future__ import annotations
 
@@ -57,3 +60,21 @@ class LwrInput(StrEnum):
     x = "x"
     x_dot = "x_dot"
     u = "u"
+
+
+class Strategy(StrEnum):
+    """§6.3's direct task-level learning: none, one task parameter, or chosen automatically."""
+
+    none = "none"
+    delta_theta = "delta_theta"
+    terminal_velocity = "terminal_velocity"
+    c = "c"
+    auto = "auto"
+
+
+class TaskParameter(StrEnum):
+    """A task parameter a search can move (adjust=auto's candidates)."""
+
+    delta_theta = "delta_theta"
+    terminal_velocity = "terminal_velocity"
+    c = "c"

@@ -58,6 +58,7 @@ stages:
     - stages/execute/world.py
     - stages/fit/__init__.py
     - stages/fit/balance.py
+    - stages/fit/bandwidths.py
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
@@ -131,6 +132,7 @@ stages:
     - stages/execute/world.py
     - stages/fit/__init__.py
     - stages/fit/balance.py
+    - stages/fit/bandwidths.py
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
@@ -211,6 +213,7 @@ stages:
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
+      - stages/fit/bandwidths.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -290,6 +293,7 @@ stages:
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
+      - stages/fit/bandwidths.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -366,6 +370,7 @@ stages:
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
+      - stages/fit/bandwidths.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -444,6 +449,7 @@ stages:
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
+      - stages/fit/bandwidths.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py

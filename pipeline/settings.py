@@ -17,7 +17,7 @@ from stages.evaluate import AdjustSettings, EvaluationSettings, SearchSettings
 from stages.execute import ExecutionSettings
 from stages.execute.world import build_world, pendulum_length
 from stages.fit import LocalModelSettings, catch_hand_response
-from stages.fit.lwr import BandwidthSearch
+from stages.fit.bandwidths import BandwidthSearch
 from stages.plan import DataSupport, PlannerSettings
 from stages.robot import RobotSettings
 from stages.task import Eq6Weights

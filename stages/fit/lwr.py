@@ -21,6 +21,7 @@ from scipy.spatial import cKDTree
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.model_selection import GridSearchCV, GroupKFold, KFold
 
+from stages.fit.bandwidths import BandwidthSearch
 from stages.vocabulary import InputError
 
 BRUTE_FORCE_POINTS = 1000  # up to this many stored points, no KD-tree (see `_neighbours`)
@@ -255,17 +256,6 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
     def predict(self, X) -> np.ndarray:  # noqa: N803
         """The LWR prediction at each query."""
         return self.local_fit(X, derivatives=False).value
-
-
-@dataclass(frozen=True)
-class BandwidthSearch:
-    """How cross-validation searches the bandwidths (conf/model/lwr/default.yaml `search`)."""
-
-    multipliers: tuple[float, ...]  # candidate bandwidths, in units of each input's spread
-    folds: int
-    sweeps: int
-    split: str  # shuffled | contiguous | trials (see `cross_validation_folds`)
-    rule: str  # "one_standard_error" or "best": the candidate with the best mean score
 
 
 def input_spread(X: np.ndarray, periodic: tuple[int, ...]) -> np.ndarray:

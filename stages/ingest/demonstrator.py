@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import control
 import numpy as np
 from scipy.integrate import solve_ivp
 
@@ -45,6 +44,8 @@ def point_mass_dynamics(state: np.ndarray, accel: float, length: float) -> np.nd
 
 def human_balance_gain(length: float) -> np.ndarray:
     """The human's balancing feedback: continuous LQR on the linearised upright pendulum."""
+    import control  # here: it takes seconds to import, and only the balancing data need it
+
     a = np.array(
         [[0, 1, 0, 0], [GRAVITY / length, 0, 0, 0], [0, 0, 0, 1], [0, 0, 0, 0]], dtype=float
     )

@@ -141,9 +141,9 @@ def jobs_from_mlflow(experiment: str, uri: str, download_to: Path) -> list[Job]:
     from mlflow import MlflowClient
     from mlflow.artifacts import download_artifacts
 
-    from pipeline.tracking import _sqlite_path
+    from pipeline.tracking import sqlite_path
 
-    store = _sqlite_path(uri)
+    store = sqlite_path(uri)
     if store is not None and not store.exists():  # MLflow would create an empty store
         raise InputError(f"{experiment}: neither a folder nor an MLflow experiment (no MLflow "
                          f"store at {store})")

@@ -1,0 +1,169 @@
+"""A finished job logged as MLflow runs: one parent run per job, one nested run per trial.
+
+The parent run holds tags for the user's choices, the flattened config as params, the job's
+verdict and per-trial learning curves as metrics, and the summary and learning figure as
+artifacts; each trial's nested run holds its summary numbers as metrics and its files as
+artifacts. A run interrupted by an exception ends FAILED, by SIGINT/SIGTERM
+(`pipeline.errors.Interrupted`) KILLED, never RUNNING.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+from pipeline.config import job_name, project_commit
+from pipeline.errors import signals_deferred
+from pipeline.pause import pause_point
+from pipeline.tracking.params import flatten, trial_metrics
+from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
+
+PARAMS_PER_BATCH = 100
+METRICS_PER_BATCH = 1000
+CHOICE_TAGS = ("model", "demo", "adjust", "robot", "seed")
+TRIAL_FILES = ("trial.png", "record.npz", "plan.npz", "evaluation.json", "model.json",
+               "trial.rrd")
+
+# mlflow is imported inside the functions: it takes seconds to import, and `pipeline.tracking`
+# loads this module also where nothing is logged (a report of job folders, a DVC stage).
+
+
+def _store_call(call: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """One tracking-store call with SIGINT/SIGTERM held back until it returns.
+
+    A signal raised inside a database transaction leaves SQLAlchemy's session unusable, and
+    then even marking the run KILLED fails ("Transaction ... is not on the active transaction
+    list"); held back, it interrupts between calls instead.
+    """
+    with signals_deferred():
+        return call(*args, **kwargs)
+
+
+def _log_batch(client, run_id: str, params: dict[str, str] | None = None,
+               metrics: list[tuple[str, float, int]] | None = None) -> None:
+    """Log params and (key, value, step) metrics in as few log_batch calls as the limits allow.
+
+    Each store call holds SIGINT/SIGTERM back (see `_store_call`).
+    """
+    from mlflow.entities import Metric, Param
+
+    stamp = int(time.time() * 1000)
+    items = [Param(k, v) for k, v in (params or {}).items()]
+    for i in range(0, len(items), PARAMS_PER_BATCH):
+        _store_call(client.log_batch, run_id, params=items[i:i + PARAMS_PER_BATCH])
+    points = [Metric(k, v, stamp, step) for k, v, step in (metrics or [])]
+    for i in range(0, len(points), METRICS_PER_BATCH):
+        _store_call(client.log_batch, run_id, metrics=points[i:i + METRICS_PER_BATCH])
+
+
+def _log_files(client, run_id: str, paths: list[Path], artifact_path: str | None = None) -> None:
+    """Log the files that exist as artifacts of a run."""
+    for path in paths:
+        if path is not None and Path(path).is_file():
+            _store_call(client.log_artifact, run_id, str(path), artifact_path)
+
+
+@contextlib.contextmanager
+def _run(**start: Any) -> Iterator[Any]:
+    """mlflow.start_run(**start) as a block whose run ends KILLED on SIGINT/SIGTERM, never RUNNING.
+
+    Signals are held while the run is created and while it is ended (FINISHED, FAILED on an
+    error, KILLED on a signal), so a run never escapes both and no signal lands inside those
+    store calls (see `_store_call`).
+    """
+    import mlflow
+
+    active = _store_call(mlflow.start_run, **start)
+    try:
+        yield active
+    except KeyboardInterrupt:  # pipeline.errors.Interrupted included
+        _store_call(mlflow.end_run, "KILLED")
+        raise
+    except BaseException:
+        _store_call(mlflow.end_run, "FAILED")
+        raise
+    _store_call(mlflow.end_run, "FINISHED")
+
+
+def _job_tags(summary: dict, job_dir: Path) -> dict[str, str]:
+    """The parent run's tags: the user's choices, the digests, the verdict and the job folder."""
+    config = summary["config"]
+    tags = {
+        "model": config["model"]["kind"], "demo": config["demo"]["name"],
+        "adjust": config["adjust"]["strategy"], "robot": config["robot"]["name"],
+        "seed": str(config["seed"]), DIGEST_TAG: summary["config_digest"],
+        CODE_TAG: summary.get("code_digest", ""),
+        "success": str(bool(summary["success"])).lower(),
+        "job_dir": str(Path(job_dir).resolve()),
+    }
+    commit = project_commit()
+    if commit:  # the DVC report leaves the commit out of its outputs; the run keeps it
+        tags["commit"] = commit
+    return tags
+
+
+def _job_metrics(summary: dict) -> list[tuple[str, float, int]]:
+    """The parent run's metrics: the verdict, and learning curves (step = trial) as in Table 1."""
+    trials = summary["trials"]
+    metrics = [("success", float(bool(summary["success"])), 0), ("trials_run", len(trials), 0)]
+    if summary.get("trials_to_success") is not None:
+        metrics.append(("trials_to_success", float(summary["trials_to_success"]), 0))
+    for trial in trials:
+        metrics += [(k, v, trial["trial"]) for k, v, _ in trial_metrics(trial)
+                    if not isinstance(trial[k], bool)]
+    return metrics
+
+
+def _trial_tags(trial: dict, tags: dict[str, str]) -> dict[str, str]:
+    """A trial run's tags: the job's choices too, so the UI groups nested runs by them."""
+    return {**{key: tags[key] for key in CHOICE_TAGS},
+            "outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
+            "trial": str(trial["trial"]), "stall_reasons": trial.get("stall_reasons") or "",
+            "searched": trial.get("searched") or "", "chosen": trial.get("chosen") or ""}
+
+
+def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,
+            job_dir: Path | None = None) -> str:
+    """Log a job as one MLflow parent run with a nested run per trial; return the parent id.
+
+    `job` holds the files to log; `job_dir` (default `job`) is where they end up, as a tag.
+    """
+    import mlflow
+    from mlflow import MlflowClient
+
+    job = Path(job)
+    # Otherwise MLflow prints each run's URL to stdout.
+    os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")
+    mlflow.set_tracking_uri(uri)
+    client = MlflowClient(tracking_uri=uri)
+    found = client.get_experiment_by_name(experiment)
+    experiment_id = (found.experiment_id if found is not None and found.lifecycle_stage == "active"
+                     else ensure_store(uri, experiment, None))
+    config = summary["config"]
+    params = dict(flatten(config))
+    tags = _job_tags(summary, job_dir or job)
+    metrics = _job_metrics(summary)
+
+    with _run(experiment_id=experiment_id, run_name=job_name(config),
+              tags=tags) as parent:
+        parent_id = parent.info.run_id
+        _log_batch(client, parent_id, params, metrics)
+        for trial in summary["trials"]:
+            k = trial["trial"]
+            folder = job / "trials" / str(k)
+            with _run(experiment_id=experiment_id, run_name=f"trial {k}",
+                      nested=True, tags=_trial_tags(trial, tags)) as child:
+                child_id = child.info.run_id
+                child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}
+                _log_batch(client, child_id, child_params, trial_metrics(trial))
+                _log_files(client, child_id, [folder / name for name in TRIAL_FILES])
+            # A test may hold the job here, the parent RUNNING and a trial run logged
+            # (pipeline.pause), to check a signal now ends the parent KILLED; else a no-op.
+            pause_point("logging")
+        _log_files(client, parent_id, [job / "summary.json", rrd])
+        _log_files(client, parent_id, [job / "figures" / "learning.png"], "figures")
+    return parent_id

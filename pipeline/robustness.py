@@ -48,6 +48,7 @@ from pipeline.config import (
 )
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
+from pipeline.report import table as markdown_table
 from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
@@ -297,8 +298,6 @@ def figure(results: dict, path: Path) -> None:
 
 def summary_table(results: dict) -> str:
     """The methods' success rates and trials-to-success distributions, in Markdown."""
-    from pipeline.report import _table
-
     rows = []
     for name, s in summaries(results).items():
         method = name.split(" (first")[0]
@@ -308,14 +307,12 @@ def summary_table(results: dict) -> str:
         rows.append([_label(method, budget) + name[len(method):], str(s["plants"]),
                      f"{s['succeeded']} ({100 * s['success_rate']:.0f}%)",
                      "–" if median is None else f"{median:g}", counts or "–"])
-    return _table(["method", "plants", "succeeded within its budget", "median trial",
+    return markdown_table(["method", "plants", "succeeded within its budget", "median trial",
                    "trials to success (trial: plants)"], rows)
 
 
 def failures_table(results: dict) -> str:
     """The plants some learner configuration did not succeed on, with their parameters."""
-    from pipeline.report import _table
-
     learners = [m for m in results["methods"] if m not in (CEM, LARGE)]
     names = list(results["plants"][0]["parameters"])
     rows = []
@@ -329,7 +326,7 @@ def failures_table(results: dict) -> str:
                      ", ".join(f"{m}: {o}" for m, o in last.items())])
     if not rows:
         return "Every learner configuration succeeded on every plant."
-    return _table(["plant", "seed", *names, "failed (last outcome)"], rows)
+    return markdown_table(["plant", "seed", *names, "failed (last outcome)"], rows)
 
 
 def markdown(results: dict) -> str:

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline.cem import CemSettings
+from pipeline.cem import CemSettings, cem_search
 from pipeline.config import (
     PROJECT_ROOT,
     Config,
@@ -49,6 +49,7 @@ from pipeline.config import (
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
 from pipeline.report import table as markdown_table
+from pipeline.steps import run_trials
 from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
@@ -140,13 +141,9 @@ class Task:
 
 def run_task(task: Task) -> dict:
     """Run one method on one plant in a temporary folder; its trials to success and trials."""
-    from pipeline.steps import run_trials
-
     config = apply_plant(task.config, task.plant)
     with tempfile.TemporaryDirectory(prefix="swingup-robustness-") as folder:
         if task.cem is not None:
-            from pipeline.cem import cem_search
-
             return cem_search(config, Path(folder), task.cem)
         summary = run_trials(config, Path(folder))
     keys = ("trial", "kind", "success", "outcome", "max_height", "alpha1", "alpha2",
@@ -174,6 +171,7 @@ def workers(n_jobs: int) -> int:
 
 def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
     """Every method on every plant, in parallel over a process pool; the study's results."""
+    # joblib is needed only to run a study, not to draw plants or report results (tests).
     from joblib import Parallel, delayed
 
     plants = draw_plants(study)
@@ -261,6 +259,7 @@ TARGET_RATE = 0.95
 
 def figure(results: dict, path: Path) -> None:
     """Success rate against trials (all methods) and the trials-to-success histogram."""
+    # matplotlib takes a second to import; only writing the study's files draws.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -308,7 +307,7 @@ def summary_table(results: dict) -> str:
                      f"{s['succeeded']} ({100 * s['success_rate']:.0f}%)",
                      "–" if median is None else f"{median:g}", counts or "–"])
     return markdown_table(["method", "plants", "succeeded within its budget", "median trial",
-                   "trials to success (trial: plants)"], rows)
+                           "trials to success (trial: plants)"], rows)
 
 
 def failures_table(results: dict) -> str:

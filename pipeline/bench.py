@@ -7,7 +7,7 @@ method and its yardstick alternately (so both see the same load). Writes
 `outputs/bench.json` (or `--output`) and prints a table. CasADi is a benchmark-only extra:
 `pip install -e '.[bench]'`.
 
-    python -m pipeline.bench            # about 3 minutes on 2 cores
+    python -m pipeline.bench            # the full benchmark (minutes)
     python -m pipeline.bench --quick    # fewer repeats, smaller growth runs, a short sweep
 
 The plan problems are real ones: trial 1 (imitation) runs through the pipeline's own steps,
@@ -32,12 +32,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
+import mujoco
 import numpy as np
+from threadpoolctl import threadpool_limits
 
+from pipeline import io, steps
 from pipeline.config import PROJECT_ROOT, Config, compose, project_commit
 from pipeline.machine import describe, machine
+from stages.execute import ExecutionSettings, execute
+from stages.execute.world import build_world
+from stages.fit import LWR_PERIODIC
+from stages.plan import PlannerSettings, adjusted_target, plan_problem, plan_swing_up, rollout
 from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
@@ -47,9 +54,6 @@ from stages.vocabulary import (
     TaskModel,
     task_parameters,
 )
-
-if TYPE_CHECKING:
-    from stages.plan import PlannerSettings
 
 MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
                   "pip install -e '.[bench]'")
@@ -106,9 +110,6 @@ class PlanningCase:
 
 def planning_case(overrides: list[str], work: Path) -> PlanningCase:
     """Run trial 1 (imitation) with the pipeline's steps, fit trial 2's model; its problem."""
-    from pipeline import steps
-    from stages.plan import adjusted_target
-
     config = compose(["tracking=off", *overrides])
     job = work / "_".join(o.replace("=", "-") for o in overrides)
     swing, balance = steps.demonstrate(config, job)
@@ -127,8 +128,6 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
 
 def our_plan(case: PlanningCase) -> Plan:
     """The pipeline's planner on the case."""
-    from stages.plan import plan_swing_up
-
     return plan_swing_up(case.model, case.target, START, case.settings, case.rows,
                          case.last_accel)
 
@@ -142,10 +141,7 @@ def ipopt_solver(case: PlanningCase) -> tuple[Callable[[], tuple[np.ndarray, int
     the squared sum of the same residuals as ours; exact Hessians by CasADi's AD.
     Returns (solve(x0) -> (knots, iterations, status), initial guess from our seed).
     """
-    import casadi as ca
-    from threadpoolctl import threadpool_limits
-
-    from stages.plan import plan_problem, rollout
+    import casadi as ca  # an optional extra (`.[bench]`): `main` checks for it first
 
     settings = case.settings
     problem = plan_problem(case.model, case.target, START, settings, case.rows, case.last_accel)
@@ -254,8 +250,6 @@ def delayed(demo: Demonstration, frames: int) -> Demonstration:
 
 def bench_horizons(case: PlanningCase, horizons: tuple[int, ...], repeats: int) -> dict:
     """Plan time (parametric, ours and IPOPT's) at the given horizons (frames), and its growth."""
-    from stages.plan import adjusted_target
-
     result, points, ipopt_points = {}, [], []
     for frames in horizons:
         demo = delayed(case.demo, frames)
@@ -300,7 +294,7 @@ def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
     a fixed bandwidth the neighbours of a query, and its time, grow in proportion to the data
     (reported too, as `lwr_fixed_bandwidth_query_ms_*`).
     """
-    from stages.fit import LWR_PERIODIC
+    # Only this measurement needs the LWR module, which loads scikit-learn (slow to import).
     from stages.fit.lwr import LocallyWeightedRegression, input_spread
 
     rng = np.random.default_rng(0)
@@ -346,12 +340,6 @@ def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
 
 def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
     """Our executor (servo, vision, filter, switch logic) against bare mj_step on its model."""
-    import mujoco
-
-    from pipeline import io, steps
-    from stages.execute import ExecutionSettings, execute
-    from stages.execute.world import build_world
-
     config = case.config
     balance = io.load_balance(steps.trial_dir(case.job, 2) / "model.json")
     settings = ExecutionSettings(capture_angle=config.capture.angle_rad,

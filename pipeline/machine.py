@@ -1,7 +1,7 @@
 """The machine a measurement ran on: CPU model, cores, numpy's SIMD group, OpenBLAS's kernel.
 
-Generated numbers (bench.json, robustness.json) carry it, since absolute speeds differ about
-3x between the machines here and floating-point results differ in their last bits.
+Generated numbers (bench.json, robustness.json) carry it, since absolute speeds differ between
+machines and floating-point results can differ in their last bits.
 """
 
 from __future__ import annotations

@@ -8,8 +8,8 @@ figure per trial (`trials/K/trial.png`: demonstration, adjusted target, plan, ac
 estimated motion). `write_plot_data` writes the same data as CSV files for `dvc plots`.
 
 Matplotlib is used through `matplotlib.figure.Figure` with the Agg canvas only (no pyplot, no
-global backend switch). It is slow to import, so this module must stay out of the import path
-of the stage entry points (`pipeline.job` imports it only when it draws).
+global backend switch). It is imported inside the functions: it is slow to import, and an entry
+point that imports this module (`pipeline.job`) must not pay for it before anything is drawn.
 """
 
 from __future__ import annotations
@@ -18,9 +18,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.transforms import blended_transform_factory
 
 from pipeline import io
 from pipeline.config import job_name
@@ -88,6 +85,9 @@ def _job_name(job: Path, summary: dict) -> str:
 
 def _new_figure(size: tuple[float, float]):
     """A two-panel figure (hand position on top, angle below) sharing the time axis."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=size, layout="constrained")
     FigureCanvasAgg(fig)
     ax_x, ax_theta = fig.subplots(2, 1, sharex=True)
@@ -110,6 +110,8 @@ def _angle_levels(theta_min: float, theta_max: float) -> list[tuple[float, str]]
 def _reference_lines(ax_x, ax_theta, workspace: float | None, theta_range: tuple[float, float]
                      ) -> None:
     """Horizontal guides: upright and hanging angles (unwrapped), the workspace limits."""
+    from matplotlib.transforms import blended_transform_factory
+
     text = blended_transform_factory(ax_theta.transAxes, ax_theta.transData)
     for level, label in _angle_levels(*theta_range):
         ax_theta.axhline(level, **REFERENCE_STYLE)

@@ -19,8 +19,8 @@ from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
 
-# rerun is imported inside the functions: `pipeline.tracking` loads this module for every job
-# with tracking on, also with tracking.rerun=false.
+# rerun is imported inside the functions: it is slow to import, and `pipeline.tracking` loads
+# this module for every job with tracking on, also with tracking.rerun=false.
 
 
 @dataclass(frozen=True)

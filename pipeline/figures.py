@@ -7,8 +7,9 @@ solid line. `write_figures` draws that figure for a job (`figures/learning.png`)
 figure per trial (`trials/K/trial.png`: demonstration, adjusted target, plan, actual and
 estimated motion). `write_plot_data` writes the same data as CSV files for `dvc plots`.
 
-Matplotlib is imported inside the functions and used through `matplotlib.figure.Figure` with the
-Agg canvas only (no pyplot, no global backend switch), so importing `pipeline` stays cheap.
+Matplotlib is used through `matplotlib.figure.Figure` with the Agg canvas only (no pyplot, no
+global backend switch). It is imported inside the functions: it is slow to import, and an entry
+point that imports this module (`pipeline.job`) must not pay for it before anything is drawn.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
+from pipeline.config import job_name
 from stages.vocabulary import FRAME_DT, THETA, X
 
 DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8, "zorder": 4}
@@ -75,8 +77,6 @@ def _range(arrays: list[np.ndarray]) -> tuple[float, float]:
 
 def _job_name(job: Path, summary: dict) -> str:
     """The job's name from its config choices (`pipeline.config.job_name`), else the folder's."""
-    from pipeline.config import job_name
-
     try:
         return job_name(summary["config"])
     except (KeyError, TypeError):

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline.cem import CemSettings
+from pipeline.cem import CemSettings, cem_search
 from pipeline.config import (
     PROJECT_ROOT,
     Config,
@@ -48,6 +48,8 @@ from pipeline.config import (
 )
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
+from pipeline.report import table as markdown_table
+from pipeline.steps import run_trials
 from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
@@ -139,13 +141,9 @@ class Task:
 
 def run_task(task: Task) -> dict:
     """Run one method on one plant in a temporary folder; its trials to success and trials."""
-    from pipeline.steps import run_trials
-
     config = apply_plant(task.config, task.plant)
     with tempfile.TemporaryDirectory(prefix="swingup-robustness-") as folder:
         if task.cem is not None:
-            from pipeline.cem import cem_search
-
             return cem_search(config, Path(folder), task.cem)
         summary = run_trials(config, Path(folder))
     keys = ("trial", "kind", "success", "outcome", "max_height", "alpha1", "alpha2",
@@ -173,6 +171,7 @@ def workers(n_jobs: int) -> int:
 
 def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
     """Every method on every plant, in parallel over a process pool; the study's results."""
+    # joblib is needed only to run a study, not to draw plants or report results (tests).
     from joblib import Parallel, delayed
 
     plants = draw_plants(study)
@@ -260,6 +259,7 @@ TARGET_RATE = 0.95
 
 def figure(results: dict, path: Path) -> None:
     """Success rate against trials (all methods) and the trials-to-success histogram."""
+    # matplotlib takes a second to import; only writing the study's files draws.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -297,8 +297,6 @@ def figure(results: dict, path: Path) -> None:
 
 def summary_table(results: dict) -> str:
     """The methods' success rates and trials-to-success distributions, in Markdown."""
-    from pipeline.report import _table
-
     rows = []
     for name, s in summaries(results).items():
         method = name.split(" (first")[0]
@@ -308,14 +306,12 @@ def summary_table(results: dict) -> str:
         rows.append([_label(method, budget) + name[len(method):], str(s["plants"]),
                      f"{s['succeeded']} ({100 * s['success_rate']:.0f}%)",
                      "–" if median is None else f"{median:g}", counts or "–"])
-    return _table(["method", "plants", "succeeded within its budget", "median trial",
-                   "trials to success (trial: plants)"], rows)
+    return markdown_table(["method", "plants", "succeeded within its budget", "median trial",
+                           "trials to success (trial: plants)"], rows)
 
 
 def failures_table(results: dict) -> str:
     """The plants some learner configuration did not succeed on, with their parameters."""
-    from pipeline.report import _table
-
     learners = [m for m in results["methods"] if m not in (CEM, LARGE)]
     names = list(results["plants"][0]["parameters"])
     rows = []
@@ -329,7 +325,7 @@ def failures_table(results: dict) -> str:
                      ", ".join(f"{m}: {o}" for m, o in last.items())])
     if not rows:
         return "Every learner configuration succeeded on every plant."
-    return _table(["plant", "seed", *names, "failed (last outcome)"], rows)
+    return markdown_table(["plant", "seed", *names, "failed (last outcome)"], rows)
 
 
 def markdown(results: dict) -> str:

@@ -511,12 +511,23 @@ stages:
     - pipeline/job.py
     - pipeline/pause.py
     - pipeline/project.py
-    - pipeline/report.py
+    - pipeline/report/__init__.py
+    - pipeline/report/claims.py
+    - pipeline/report/configurations.py
+    - pipeline/report/document.py
+    - pipeline/report/figures.py
+    - pipeline/report/jobs.py
+    - pipeline/report/markdown.py
+    - pipeline/report/tables.py
     - pipeline/steps/__init__.py
     - pipeline/steps/layout.py
     - pipeline/steps/sequence.py
     - pipeline/steps/summary.py
-    - pipeline/tracking.py
+    - pipeline/tracking/__init__.py
+    - pipeline/tracking/params.py
+    - pipeline/tracking/recording.py
+    - pipeline/tracking/runs.py
+    - pipeline/tracking/store.py
     - stages/__init__.py
     - stages/bounds.py
     - stages/options.py

@@ -38,13 +38,20 @@ import mujoco
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from pipeline import io, steps
-from pipeline.config import PROJECT_ROOT, Config, compose, project_commit
+from pipeline import io
+from pipeline import settings as stage_settings
+from pipeline.config import Config, compose
 from pipeline.machine import describe, machine
-from stages.execute import ExecutionSettings, execute
+from pipeline.project import PROJECT_ROOT, project_commit
+from pipeline.steps.fit import fit
+from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
+from pipeline.steps.plan import planning_inputs
+from pipeline.steps.sequence import DEMONSTRATE, INGEST, TRIAL_STEPS
+from stages.execute import execute
 from stages.execute.world import build_world
 from stages.fit import LWR_PERIODIC
 from stages.plan import PlannerSettings, adjusted_target, plan_problem, plan_swing_up, rollout
+from stages.task import START
 from stages.vocabulary import (
     FRAME_DT,
     GRAVITY,
@@ -60,7 +67,6 @@ MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
 SWEEP = ["model=parametric,nonparametric", "demo=one_pump,two_pump", "adjust=delta_theta,c"]
 STAGE_MODULES = ("pipeline.dvc_stages", "pipeline.run", "stages.ingest", "stages.fit",
                  "stages.plan", "stages.execute", "stages.evaluate")
-START = np.array([-np.pi, 0.0, 0.0, 0.0])
 
 
 def timed(call: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[float, object]:
@@ -112,12 +118,12 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
     """Run trial 1 (imitation) with the pipeline's steps, fit trial 2's model; its problem."""
     config = compose(["tracking=off", *overrides])
     job = work / "_".join(o.replace("=", "-") for o in overrides)
-    swing, balance = steps.demonstrate(config, job)
-    steps.ingest(config, job, swing, balance)
-    for stage in (steps.fit, steps.plan, steps.execute, steps.evaluate):
-        stage(config, job, 1)
-    steps.fit(config, job, 2)
-    inputs = steps.planning_inputs(config, job, 2)
+    DEMONSTRATE.run(config, job)
+    INGEST.run(config, job)
+    for step in TRIAL_STEPS:
+        step.run(config, job, 1)
+    fit(config, job, 2)
+    inputs = planning_inputs(config, job, 2)
     return PlanningCase(
         config=config, job=job, demo=inputs.demo,
         target=adjusted_target(inputs.demo, **task_parameters(inputs.learner)),
@@ -322,7 +328,7 @@ def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
 
             seconds, _ = timed(ask, 3)
             neighbours = np.mean([len(f) for f in estimator.tree_.query_ball_point(
-                estimator._embed(probe), estimator.cutoff)])
+                estimator.embed(probe), estimator.cutoff)])
             key = f"{n // 1000}k"
             result[f"lwr_{label}query_ms_{key}"] = 1e3 * seconds / queries
             result[f"lwr_{label}neighbours_{key}"] = float(neighbours)
@@ -341,12 +347,11 @@ def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
 def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
     """Our executor (servo, vision, filter, switch logic) against bare mj_step on its model."""
     config = case.config
-    balance = io.load_balance(steps.trial_dir(case.job, 2) / "model.json")
-    settings = ExecutionSettings(capture_angle=config.capture.angle_rad,
-                                 capture_velocity=config.capture.velocity_rad_s,
-                                 balance_s=config.success.hold_s + 1.5)
-    world = build_world(config.robot)
-    frames = plan.accel.size + int(round(settings.balance_s / FRAME_DT))
+    balance = io.load_balance(trial_dir(case.job, 2) / "model.json")
+    run = stage_settings.execution(config)
+    robot = stage_settings.robot(config)
+    world = build_world(robot)
+    frames = plan.accel.size + int(round(run.balance_s / FRAME_DT))
     physics_steps = frames * world.substeps
     model, data = world.model, world.data
 
@@ -358,8 +363,8 @@ def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
             step(model, data)
 
     (seconds, record), (bare_s, _) = timed_side_by_side(
-        lambda: execute(config.robot, plan.accel, balance, settings,
-                        steps.rng_for(config, steps.TRIAL_SEED, 2), world), bare, repeats)
+        lambda: execute(robot, plan.accel, balance, run, rng_for(config, TRIAL_SEED, 2), world),
+        bare, repeats)
     assert record.t.size - 1 == frames
     executor_rate, bare_rate = physics_steps / seconds, physics_steps / bare_s
     return {"executor_trial_ms": 1e3 * seconds, "executor_frames": frames,

@@ -22,7 +22,7 @@ import yaml
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from pipeline.project import PROJECT_ROOT, code_digest, project_commit  # noqa: F401 (until callers move)
+from pipeline.project import PROJECT_ROOT
 from stages.bounds import NON_NEGATIVE, POSITIVE, SHARE, Bound, at_least, bounded
 from stages.options import (
     AngleAt,

@@ -17,8 +17,10 @@ import tempfile
 from pathlib import Path
 
 from pipeline import io
-from pipeline.config import PROJECT_ROOT, compose
+from pipeline.config import compose
 from pipeline.errors import exit_on_input_error
+from pipeline.project import PROJECT_ROOT
+from pipeline.steps.demonstrate import demonstrate
 
 RECORDINGS = PROJECT_ROOT / "conf" / "demo" / "recordings"
 DEMOS = ("one_pump", "two_pump")
@@ -29,8 +31,6 @@ def write_demos(folder: Path = RECORDINGS, seed: int = 0) -> list[Path]:
 
     The balancing data do not depend on the swing-up demonstrated, so there is one file.
     """
-    from pipeline.steps import demonstrate
-
     folder = Path(folder)
     written = []
     for name in DEMOS:

@@ -21,6 +21,7 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import job_name
+from pipeline.steps.layout import trials_that_ran
 from stages.vocabulary import FRAME_DT, THETA, X
 
 DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8, "zorder": 4}
@@ -29,20 +30,6 @@ TRIAL_COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", 
                 "tab:pink", "tab:olive", "tab:cyan")
 REFERENCE_STYLE = {"color": "0.6", "linewidth": 0.8, "linestyle": "-", "zorder": 0}
 DPI = 120
-
-
-def _trial_ran(job: Path, k: int) -> bool:
-    """Whether trial k of the job ran (its evaluation exists and is not a skip marker)."""
-    folder = Path(job) / "trials" / str(k)
-    path = folder / "evaluation.json"
-    if not path.exists() or not (folder / "record.npz").exists():
-        return False
-    return not io.read_json(path).get("skipped", False)
-
-
-def _ran(job: Path, trials: list[int]) -> list[int]:
-    """The trials of the list that ran, in order."""
-    return [k for k in sorted(set(trials)) if _trial_ran(job, k)]
 
 
 def _summary(job: Path) -> dict:
@@ -131,7 +118,7 @@ def write_figures(job: Path, trials: list[int]) -> list[Path]:
     summary = _summary(job)
     workspace = _workspace(summary)
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
-    ran = _ran(job, trials)
+    ran = trials_that_ran(job, trials)
     written = [_learning_figure(job, ran, demo, workspace, _job_name(job, summary))]
     written += [_trial_figure(job, k, demo, workspace) for k in ran]
     return written
@@ -241,7 +228,7 @@ def write_plot_data(job: Path, trials: list[int]) -> None:
 
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
     series = {"demo": (demo.t, demo.states)}
-    for k in _ran(job, trials):
+    for k in trials_that_ran(job, trials):
         record = io.load_record(job / "trials" / str(k) / "record.npz")
         series[f"trial_{k}"] = (record.t, record.true_states)
     t_end = max(float(t[-1]) for t, _ in series.values())

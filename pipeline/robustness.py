@@ -37,19 +37,12 @@ import numpy as np
 
 from pipeline import io
 from pipeline.cem import CemSettings, cem_search
-from pipeline.config import (
-    PROJECT_ROOT,
-    Config,
-    RobustnessConfig,
-    code_digest,
-    compose,
-    compose_robustness,
-    project_commit,
-)
+from pipeline.config import Config, RobustnessConfig, compose, compose_robustness
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
+from pipeline.project import PROJECT_ROOT, code_digest, project_commit
 from pipeline.report import table as markdown_table
-from pipeline.steps import run_trials
+from pipeline.steps.sequence import run_trials
 from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws

@@ -14,7 +14,7 @@ from datetime import date
 from pathlib import Path
 
 from pipeline import io
-from pipeline.config import project_commit
+from pipeline.project import project_commit
 from pipeline.report.claims import claims_table
 from pipeline.report.configurations import Configuration, group
 from pipeline.report.figures import learning_figures, success_figure

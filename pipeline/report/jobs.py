@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from pipeline import io
-from pipeline.config import PROJECT_ROOT
+from pipeline.project import PROJECT_ROOT
 from pipeline.tracking import default_store, flatten, sqlite_path
 from stages.vocabulary import InputError
 

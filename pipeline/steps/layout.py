@@ -24,6 +24,19 @@ def trial_dir(job: Path, k: int) -> Path:
     return Path(job) / "trials" / str(k)
 
 
+def trials_that_ran(job: Path, trials: list[int]) -> list[int]:
+    """The trials of the list that ran, in order: their evaluation is there and no skip marker
+    (DVC's unrolled trials after a success leave one), and so is their record."""
+    ran = []
+    for k in sorted(set(trials)):
+        folder = trial_dir(job, k)
+        verdict = folder / "evaluation.json"
+        if verdict.exists() and (folder / "record.npz").exists() \
+                and not io.read_json(verdict).get("skipped", False):
+            ran.append(k)
+    return ran
+
+
 def learner_before(job: Path, k: int) -> LearnerState:
     """The learner state after trial k-1."""
     return io.load_learner(trial_dir(job, k - 1) / "learner.json")

@@ -15,6 +15,7 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import job_name
+from pipeline.steps.layout import trials_that_ran
 from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
@@ -129,16 +130,6 @@ def _save_recording(path: Path, application: str, recording_id: str, name: str, 
         rec.disconnect()
 
 
-def _ran(job: Path, trials: list[int]) -> list[int]:
-    """The trials of the list that ran (evaluation.json present and not a skip marker)."""
-    ran = []
-    for k in sorted(set(trials)):
-        path = Path(job) / "trials" / str(k) / "evaluation.json"
-        if path.exists() and not io.read_json(path).get("skipped", False):
-            ran.append(k)
-    return ran
-
-
 def write_recordings(job: Path, trials: list[int], application: str = "swingup") -> Path:
     """Write job/swingup.rrd with every trial and trials/K/trial.rrd; return the job's file."""
     import rerun.blueprint as rrb
@@ -151,7 +142,7 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
     name = job_name(config) if config else job.name
     geometry = _geometry(config)
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
-    ran = _ran(job, trials)
+    ran = trials_that_ran(job, trials)
 
     for k in ran:
         _save_recording(job / "trials" / str(k) / "trial.rrd", application, f"{digest}-trial{k}",

@@ -16,9 +16,10 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
-from pipeline.config import job_name, project_commit
+from pipeline.config import job_name
 from pipeline.errors import signals_deferred
 from pipeline.pause import pause_point
+from pipeline.project import project_commit
 from pipeline.tracking.params import flatten, trial_metrics
 from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
 

@@ -86,7 +86,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
                              "non-angle input")
         return h
 
-    def _embed(self, x: np.ndarray) -> np.ndarray:
+    def embed(self, x: np.ndarray) -> np.ndarray:
         """Bandwidth-scaled coordinates for the KD-tree, angles as (sin, cos) on their circle.
 
         The chord between two angles is never longer than their wrapped difference, so a ball
@@ -135,7 +135,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
         # The ridge on the slopes, and a tiny one on the intercept: a query far from all data
         # (no weight) predicts 0 instead of failing.
         self.regulariser_ = np.diag(np.r_[1e-12, np.full(width - 1, self.ridge)])
-        self.tree_ = cKDTree(self._embed(X))
+        self.tree_ = cKDTree(self.embed(X))
         return self
 
     def _candidates(self, queries: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -156,7 +156,7 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
 
     def _neighbours(self, queries: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Padded neighbour indices (Q, K) within the cutoff (KD-tree) and their validity mask."""
-        found = self.tree_.query_ball_point(self._embed(queries), self.cutoff, return_sorted=False)
+        found = self.tree_.query_ball_point(self.embed(queries), self.cutoff, return_sorted=False)
         if queries.shape[0] == 1:
             found = [found[0]]
         width = max(1, max(len(f) for f in found))

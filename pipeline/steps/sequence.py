@@ -27,13 +27,15 @@ class Step:
     """One step: its name (and module's), the job files it reads and writes, its params.
 
     Paths are relative to the job directory; in a trial step `{k}` is this trial, `{prev}` the
-    one before.
+    one before. `carries` are the written files that hold the learner's state: a trial that
+    does not run takes them from the trial before.
     """
 
     name: str
     reads: tuple[str, ...]
     writes: tuple[str, ...]
     params: tuple[str, ...]
+    carries: tuple[str, ...] = ()
 
     @property
     def module(self) -> str:
@@ -79,7 +81,8 @@ TRIAL_STEPS = (
                 "trials/{k}/model.json"),
          writes=("trials/{k}/evaluation.json", "trials/{k}/learner.json",
                  "trials/{k}/database.npz"),
-         params=("adjust", "success", "capture", "planner", "robot", "model", "trials.max")),
+         params=("adjust", "success", "capture", "planner", "robot", "model", "trials.max"),
+         carries=("trials/{k}/learner.json", "trials/{k}/database.npz")),
 )
 STEPS = {step.name: step for step in (DEMONSTRATE, INGEST, *TRIAL_STEPS)}
 
@@ -92,16 +95,15 @@ def trial_needed(config: Config, job: Path, k: int) -> bool:
 def run_trial_step(config: Config, job: Path, step: Step, k: int) -> None:
     """Run a trial step, or for a trial that does not run, stand in for its outputs.
 
-    A stage DVC unrolls must write every declared output: a file trial k-1 also has (the
-    learner state, the database) is carried forward, any other marks the trial skipped.
+    A stage DVC unrolls must write every declared output: the learner's state (`carries`) is
+    taken from trial k-1, any other output marks the trial skipped.
     """
     if trial_needed(config, job, k):
         return step.run(config, job, k)
     for path in step.writes:
         out = Path(job) / path.replace(THIS, str(k))
-        before = trial_dir(job, k - 1) / out.name
-        if before.exists():
-            io.write_bytes(out, before.read_bytes())
+        if path in step.carries:
+            io.write_bytes(out, (trial_dir(job, k - 1) / out.name).read_bytes())
         elif out.suffix == ".npz":
             io.write_npz(out, skipped=True)
         else:

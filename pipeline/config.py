@@ -332,7 +332,7 @@ def _check_search(name: str, parameter: str, initial: float) -> None:
         _refuse(f"{name}.initial", initial, f"a value below {-SLOWEST_C:g} for c")
 
 
-def _experiment_relations(config: Config) -> None:
+def _experiment_relations(config: Config, node: str = "") -> None:
     """Relations within one experiment's config."""
     robot, demo, lwr, adjust = config.robot, config.demo, config.model.lwr, config.adjust
     if robot.physics_hz % 60:
@@ -376,7 +376,7 @@ def _tracking_relations(tracking: TrackingConfig, node: str = "") -> None:
                 "a URI such as http://127.0.0.1:5000 or sqlite:///path/to/mlflow.db")
 
 
-def _study_relations(study: RobustnessConfig) -> None:
+def _study_relations(study: RobustnessConfig, node: str = "") -> None:
     """Relations within the robustness study's config."""
     for name, bounds in study.ranges.as_items():
         if len(bounds) != 2 or not bounds[0] <= bounds[1]:
@@ -391,7 +391,8 @@ def _study_relations(study: RobustnessConfig) -> None:
         _refuse("learners", {}, "at least one learner configuration (name: [overrides])")
 
 
-RELATIONS: dict[type, Callable[..., None]] = {
+# The relations of each schema a config is validated against (whole, or one node of it).
+RELATIONS: dict[type, Callable[[Any, str], None]] = {
     Config: _experiment_relations, RobustnessConfig: _study_relations,
     TrackingConfig: _tracking_relations,
 }
@@ -456,10 +457,8 @@ def validate(raw: Any, schema: type = Config, node: str = "") -> Any:
         raise InputError(f"config {node + '.' if node else ''}{key}: {message}") from None
     assert isinstance(config, schema)
     _check_bounds(config, node)
-    if schema is TrackingConfig:
-        _tracking_relations(config, node)
-    elif schema in RELATIONS:
-        RELATIONS[schema](config)
+    if schema in RELATIONS:
+        RELATIONS[schema](config, node)
     return config
 
 

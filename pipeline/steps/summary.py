@@ -9,17 +9,13 @@ import numpy as np
 from pipeline import io
 from pipeline.config import Config
 from pipeline.project import code_digest
-from pipeline.steps.layout import trial_dir
+from pipeline.steps.layout import trial_dir, trials_that_ran
 
 
-def trial_summary(job: Path, k: int) -> dict | None:
-    """The per-trial entry of summary.json, or None if trial k did not run."""
+def trial_summary(job: Path, k: int) -> dict:
+    """The per-trial entry of summary.json of a trial that ran."""
     folder = trial_dir(job, k)
-    if not (folder / "evaluation.json").exists():
-        return None
     evaluation = io.read_json(folder / "evaluation.json")
-    if evaluation.get("skipped"):
-        return None
     model = io.read_json(folder / "model.json")["task_model"]
     the_plan = io.load_plan(folder / "plan.npz")
     return {
@@ -57,7 +53,7 @@ def learner_entry(folder: Path, k: int) -> dict:
 
 def summarize(config: Config, job: Path, n_trials: int) -> dict:
     """summary.json and the DVC metrics file of a job from its trial folders."""
-    trials = [s for k in range(1, n_trials + 1) if (s := trial_summary(job, k))]
+    trials = [trial_summary(job, k) for k in trials_that_ran(job, list(range(1, n_trials + 1)))]
     success = next((t["trial"] for t in trials if t["success"]), None)
     summary = {
         "config": config.as_dict(), "config_digest": config.digest(),

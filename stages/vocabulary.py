@@ -11,10 +11,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from stages.options import LwrInput, TaskParameter
+
 THETA, THETA_DOT, X, X_DOT = 0, 1, 2, 3
 STATE_NAMES = ("theta", "theta_dot", "x", "x_dot")
 # The nonparametric model's candidate inputs (§4): the state and the hand acceleration u.
-LWR_INPUTS = (*STATE_NAMES, "u")
+LWR_INPUTS = tuple(name.value for name in LwrInput)  # (*STATE_NAMES, "u")
 GRAVITY = 9.81
 FRAME_DT = 1.0 / 60.0  # the vision and control rate of the paper (60 Hz)
 # §6.3's c paces the demonstration by 1 + c t / T; at c = -1/2 and below that pace reaches zero
@@ -23,7 +25,7 @@ SLOWEST_C = -0.5
 # The task parameters of §6.3's direct task-level learning, LearnerState and Target fields: the
 # shifts of the desired pendulum angle and angular velocity at the planned transition, and the
 # pace c of the demonstration.
-TASK_PARAMETERS = ("delta_theta", "terminal_velocity", "c")
+TASK_PARAMETERS = tuple(name.value for name in TaskParameter)
 
 
 class InputError(ValueError):

@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
+from pipeline import settings as stage_settings
 from pipeline.config import Config, plain
 from pipeline.steps.fit import balance_policy, estimator_length
 from pipeline.steps.layout import TRIAL_SEED, rng_for
@@ -70,8 +71,8 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
     target = adjusted_target(io.load_demonstration(job / "ingest" / "demonstration.npz"),
                              0.0, 0.0)
     basis, mean = target_knots(target, config.planner.knot_spacing_frames)
-    world = build_world(settings.robot(config))
-    run, judge = settings.execution(config), settings.evaluation(config)
+    world = build_world(stage_settings.robot(config))
+    run, judge = stage_settings.execution(config), stage_settings.evaluation(config)
     records, rows = [], np.empty((0, len(ROW_COLUMNS)))
     limit = world.accel_limit  # the robot's (a user's model gives its own)
     rng = rng_for(config, CEM_SEED)
@@ -83,7 +84,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
         # The learner's balance primitive and perception, from the trials so far (as its fit).
         servo = fit_servo(records) if config.balance.servo_model and records else None
         balance = balance_policy(config, job, servo)
-        robot = settings.robot(config, estimator_length(config, rows))
+        robot = stage_settings.robot(config, estimator_length(config, rows))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:
             draws[0] = mean  # the demonstration's knots: the imitation in knot form

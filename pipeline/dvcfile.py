@@ -88,9 +88,7 @@ def stage(step: Step, trial: bool) -> dict[str, Any]:
 
 def report_stage() -> dict[str, Any]:
     """The dvc.yaml entry of the report: every trial's verdict in, uncached outputs out."""
-    last = TRIAL_STEPS[-1]
-    verdicts = [data_path(p.replace(THIS, str(k))) for k in range(1, UNROLLED_TRIALS + 1)
-                for p in last.writes if p.endswith("evaluation.json")]
+    verdicts = [data_path(f"trials/{k}/evaluation.json") for k in range(1, UNROLLED_TRIALS + 1)]
     uncached = {"cache": False}
     return {
         "cmd": f"python -m {REPORT_ENTRY}",

@@ -45,7 +45,9 @@ def config() -> Config:
 @pytest.fixture(scope="session")
 def capture(config) -> tuple[float, float]:
     """The configured capture region (conf/config.yaml `capture`): angle, angular velocity."""
-    return config.capture.angle_rad, config.capture.velocity_rad_s
+    from pipeline.settings import capture as capture_region
+
+    return capture_region(config)
 
 
 @pytest.fixture(scope="session")

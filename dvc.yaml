@@ -32,6 +32,7 @@ stages:
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
+    - pipeline/motion_cache.py
     - pipeline/pause.py
     - pipeline/project.py
     - pipeline/settings.py
@@ -44,21 +45,26 @@ stages:
     - stages/__init__.py
     - stages/bounds.py
     - stages/evaluate/__init__.py
+    - stages/evaluate/__init__.pyi
     - stages/evaluate/adjust.py
     - stages/evaluate/energy.py
     - stages/evaluate/evaluation.py
     - stages/evaluate/search.py
     - stages/evaluate/stall.py
     - stages/execute/__init__.py
+    - stages/execute/__init__.pyi
     - stages/execute/envelope.py
     - stages/execute/estimator.py
     - stages/execute/servos.py
+    - stages/execute/settings.py
     - stages/execute/trial.py
     - stages/execute/vision.py
     - stages/execute/world.py
     - stages/fit/__init__.py
+    - stages/fit/__init__.pyi
     - stages/fit/balance.py
     - stages/fit/bandwidths.py
+    - stages/fit/closed_loop.py
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
@@ -68,6 +74,7 @@ stages:
     - stages/fit/servo.py
     - stages/fit/task_model.py
     - stages/ingest/__init__.py
+    - stages/ingest/__init__.pyi
     - stages/ingest/balancing.py
     - stages/ingest/demonstration.py
     - stages/ingest/demonstrator.py
@@ -76,6 +83,7 @@ stages:
     - stages/ingest/smoothing.py
     - stages/options.py
     - stages/plan/__init__.py
+    - stages/plan/__init__.pyi
     - stages/plan/hand.py
     - stages/plan/knots.py
     - stages/plan/predictors.py
@@ -118,21 +126,26 @@ stages:
     - stages/__init__.py
     - stages/bounds.py
     - stages/evaluate/__init__.py
+    - stages/evaluate/__init__.pyi
     - stages/evaluate/adjust.py
     - stages/evaluate/energy.py
     - stages/evaluate/evaluation.py
     - stages/evaluate/search.py
     - stages/evaluate/stall.py
     - stages/execute/__init__.py
+    - stages/execute/__init__.pyi
     - stages/execute/envelope.py
     - stages/execute/estimator.py
     - stages/execute/servos.py
+    - stages/execute/settings.py
     - stages/execute/trial.py
     - stages/execute/vision.py
     - stages/execute/world.py
     - stages/fit/__init__.py
+    - stages/fit/__init__.pyi
     - stages/fit/balance.py
     - stages/fit/bandwidths.py
+    - stages/fit/closed_loop.py
     - stages/fit/hand_source.py
     - stages/fit/lwr.py
     - stages/fit/nonparametric.py
@@ -142,6 +155,7 @@ stages:
     - stages/fit/servo.py
     - stages/fit/task_model.py
     - stages/ingest/__init__.py
+    - stages/ingest/__init__.pyi
     - stages/ingest/balancing.py
     - stages/ingest/demonstration.py
     - stages/ingest/froude.py
@@ -149,6 +163,7 @@ stages:
     - stages/ingest/smoothing.py
     - stages/options.py
     - stages/plan/__init__.py
+    - stages/plan/__init__.pyi
     - stages/plan/hand.py
     - stages/plan/knots.py
     - stages/plan/predictors.py
@@ -199,21 +214,26 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/__init__.pyi
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/__init__.pyi
       - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/servos.py
+      - stages/execute/settings.py
       - stages/execute/trial.py
       - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/__init__.pyi
       - stages/fit/balance.py
       - stages/fit/bandwidths.py
+      - stages/fit/closed_loop.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -223,6 +243,7 @@ stages:
       - stages/fit/servo.py
       - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/__init__.pyi
       - stages/ingest/balancing.py
       - stages/ingest/demonstration.py
       - stages/ingest/froude.py
@@ -230,6 +251,7 @@ stages:
       - stages/ingest/smoothing.py
       - stages/options.py
       - stages/plan/__init__.py
+      - stages/plan/__init__.pyi
       - stages/plan/hand.py
       - stages/plan/knots.py
       - stages/plan/predictors.py
@@ -279,21 +301,26 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/__init__.pyi
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/__init__.pyi
       - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/servos.py
+      - stages/execute/settings.py
       - stages/execute/trial.py
       - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/__init__.pyi
       - stages/fit/balance.py
       - stages/fit/bandwidths.py
+      - stages/fit/closed_loop.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -303,6 +330,7 @@ stages:
       - stages/fit/servo.py
       - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/__init__.pyi
       - stages/ingest/balancing.py
       - stages/ingest/demonstration.py
       - stages/ingest/froude.py
@@ -310,6 +338,7 @@ stages:
       - stages/ingest/smoothing.py
       - stages/options.py
       - stages/plan/__init__.py
+      - stages/plan/__init__.pyi
       - stages/plan/hand.py
       - stages/plan/knots.py
       - stages/plan/predictors.py
@@ -356,21 +385,26 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/__init__.pyi
       - stages/evaluate/adjust.py
       - stages/evaluate/energy.py
       - stages/evaluate/evaluation.py
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/__init__.pyi
       - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/servos.py
+      - stages/execute/settings.py
       - stages/execute/trial.py
       - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/__init__.pyi
       - stages/fit/balance.py
       - stages/fit/bandwidths.py
+      - stages/fit/closed_loop.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -380,6 +414,7 @@ stages:
       - stages/fit/servo.py
       - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/__init__.pyi
       - stages/ingest/balancing.py
       - stages/ingest/demonstration.py
       - stages/ingest/froude.py
@@ -387,6 +422,7 @@ stages:
       - stages/ingest/smoothing.py
       - stages/options.py
       - stages/plan/__init__.py
+      - stages/plan/__init__.pyi
       - stages/plan/hand.py
       - stages/plan/knots.py
       - stages/plan/predictors.py
@@ -434,6 +470,7 @@ stages:
       - stages/__init__.py
       - stages/bounds.py
       - stages/evaluate/__init__.py
+      - stages/evaluate/__init__.pyi
       - stages/evaluate/adjust.py
       - stages/evaluate/choice.py
       - stages/evaluate/energy.py
@@ -441,15 +478,19 @@ stages:
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/__init__.pyi
       - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/servos.py
+      - stages/execute/settings.py
       - stages/execute/trial.py
       - stages/execute/vision.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/__init__.pyi
       - stages/fit/balance.py
       - stages/fit/bandwidths.py
+      - stages/fit/closed_loop.py
       - stages/fit/hand_source.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
@@ -459,6 +500,7 @@ stages:
       - stages/fit/servo.py
       - stages/fit/task_model.py
       - stages/ingest/__init__.py
+      - stages/ingest/__init__.pyi
       - stages/ingest/balancing.py
       - stages/ingest/demonstration.py
       - stages/ingest/froude.py
@@ -466,6 +508,7 @@ stages:
       - stages/ingest/smoothing.py
       - stages/options.py
       - stages/plan/__init__.py
+      - stages/plan/__init__.pyi
       - stages/plan/hand.py
       - stages/plan/knots.py
       - stages/plan/predictors.py

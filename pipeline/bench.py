@@ -23,6 +23,7 @@ import dataclasses
 import json
 import math
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -36,17 +37,20 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import yaml
 from threadpoolctl import threadpool_limits
 
 from pipeline import io
 from pipeline import settings as stage_settings
 from pipeline.config import Config, compose
+from pipeline.dvc_stages import UNROLLED_TRIALS
 from pipeline.machine import describe, machine
+from pipeline.motion_cache import CACHE as MOTION_CACHE
 from pipeline.project import PROJECT_ROOT, project_commit
 from pipeline.steps.fit import fit
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
 from pipeline.steps.plan import planning_inputs
-from pipeline.steps.sequence import DEMONSTRATE, INGEST, TRIAL_STEPS
+from pipeline.steps.sequence import DEMONSTRATE, INGEST, STEPS, TIMINGS, TRIAL_STEPS
 from stages.execute import execute
 from stages.execute.world import build_world
 from stages.fit import LWR_PERIODIC
@@ -65,8 +69,6 @@ from stages.vocabulary import (
 MISSING_CASADI = ("pipeline.bench needs CasADi for its IPOPT yardstick: "
                   "pip install -e '.[bench]'")
 SWEEP = ["model=parametric,nonparametric", "demo=one_pump,two_pump", "adjust=delta_theta,c"]
-STAGE_MODULES = ("pipeline.dvc_stages", "pipeline.run", "stages.ingest", "stages.fit",
-                 "stages.plan", "stages.execute", "stages.evaluate")
 
 
 def timed(call: Callable[[], object], repeats: int, warmup: int = 1) -> tuple[float, object]:
@@ -232,13 +234,16 @@ def bench_parametric(case: PlanningCase, name: str, repeats: int) -> dict:
     }
 
 
-def bench_nonparametric(case: PlanningCase, repeats: int) -> dict:
-    """The nonparametric plan on the one-pump problem (database from a real trial 1)."""
-    seconds, plan = timed(lambda: our_plan(case), repeats)
+def bench_nonparametric(case: PlanningCase, parametric: PlanningCase, repeats: int) -> dict:
+    """The nonparametric plan on the one-pump problem (database from a real trial 1), side by
+    side with the parametric plan of the same demonstration."""
+    (seconds, plan), (parametric_s, _) = timed_side_by_side(
+        lambda: our_plan(case), lambda: our_plan(parametric), repeats)
     return {"plan_nonparametric_one_pump_ms": 1e3 * seconds,
             "plan_nonparametric_one_pump_evaluations": plan.iterations,
             "plan_nonparametric_one_pump_cost": plan.cost,
-            "plan_nonparametric_database_rows": int(len(case.rows))}
+            "plan_nonparametric_database_rows": int(len(case.rows)),
+            "plan_nonparametric_vs_parametric_ratio": seconds / parametric_s}
 
 
 def delayed(demo: Demonstration, frames: int) -> Demonstration:
@@ -378,10 +383,11 @@ def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
 # Whole jobs, sweeps, imports (each in its own process, as a user runs them)
 
 
-def _run(command: list[str], env: dict[str, str]) -> tuple[float, int, float]:
+def _run(command: list[str], env: dict[str, str], cwd: Path = PROJECT_ROOT
+         ) -> tuple[float, int, float]:
     """Run a command: (wall s, exit status, peak resident memory of the process in MB)."""
     begin = time.perf_counter()
-    process = subprocess.Popen(command, cwd=PROJECT_ROOT, env=env, stdout=subprocess.DEVNULL,
+    process = subprocess.Popen(command, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
                                stderr=subprocess.PIPE)
     _, status, usage = os.wait4(process.pid, 0)
     seconds = time.perf_counter() - begin
@@ -394,34 +400,115 @@ def _run(command: list[str], env: dict[str, str]) -> tuple[float, int, float]:
     return seconds, process.returncode, usage.ru_maxrss / 1024.0
 
 
+def user_env() -> dict[str, str]:
+    """The environment a user's shell gives a job: the venv's commands first on PATH."""
+    return {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1",
+            "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
 def bench_jobs(work: Path, repeats: int, quick: bool) -> dict:
-    """One default job end to end (tracking on) and the 8-job sweep on 2 joblib workers."""
-    env = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
+    """The default job with tracking off and on, alternately, and the 8-job sweep (2 workers).
+
+    The tracking-off job's own `timings.json` gives its learning compute (fit, plan, execute,
+    evaluate, imports not counted): the overhead ratio is the job's wall time over that.
+    """
+    env = user_env()
     store = [f"tracking.uri=sqlite:///{work / 'mlflow.db'}", "tracking.skip_finished=false"]
     app = [sys.executable, "-m", "pipeline.run"]
-    warmup = 0 if quick else 1  # the first job creates the store
-    runs = [_run([*app, f"hydra.run.dir={work / 'job' / str(i)}", *store], env)
-            for i in range(warmup + repeats)]
-    job_s = statistics.median(r[0] for r in runs[warmup:])
-    peak_mb = max(r[2] for r in runs[warmup:])
-    short = ["trials.max=1"] if quick else []
-    sweep_s, _, sweep_peak = _run([*app, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
-                                   *SWEEP, *short, f"hydra.sweep.dir={work / 'sweep'}", *store],
-                                  env)
-    return {"default_job_s": job_s, "default_job_peak_mb": peak_mb, "sweep8_s": sweep_s,
-            "sweep8_trials_max": 1 if quick else None}
+    kinds = {"off": ["tracking=off"], "on": store}
+    walls: dict[str, list[float]] = {"off": [], "on": []}
+    peaks, compute = [], []
+    for i in range(1 + repeats):  # the first round creates the store and the demonstrator's cache
+        for kind, overrides in kinds.items():
+            folder = work / f"job-{kind}" / str(i)
+            wall, _, peak = _run([*app, f"hydra.run.dir={folder}", *overrides], env)
+            if i == 0:
+                continue
+            walls[kind].append(wall)
+            peaks.append(peak)
+            if kind == "off":
+                compute.append(io.read_json(folder / TIMINGS)["compute_s"])
+    job_s, untracked_s = statistics.median(walls["on"]), statistics.median(walls["off"])
+    compute_s = statistics.median(compute)
+    result = {"default_job_s": job_s, "default_job_untracked_s": untracked_s,
+              "default_job_compute_s": compute_s,
+              "default_job_overhead_ratio": untracked_s / compute_s,
+              "tracking_cost_ratio": job_s / untracked_s, "default_job_peak_mb": max(peaks)}
+    if quick:
+        return result
+    sweep_s, _, _ = _run([*app, "-m", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+                          *SWEEP, f"hydra.sweep.dir={work / 'sweep'}", *store], env)
+    return {**result, "sweep8_s": sweep_s, "sweep8_vs_jobs_ratio": sweep_s / (8 * job_s / 2)}
+
+
+def copy_project(target: Path) -> Path:
+    """The project's files (tracked and not ignored) and its demonstrator cache, in a fresh
+    git repository at `target`: what a clone with the venv installed holds."""
+    listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "-z"],
+                            cwd=PROJECT_ROOT, capture_output=True, check=True).stdout
+    for name in filter(None, listed.decode().split("\0")):
+        source = PROJECT_ROOT / name
+        if source.is_file():
+            (target / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, target / name)
+    if MOTION_CACHE.is_dir():
+        shutil.copytree(MOTION_CACHE, target / MOTION_CACHE.relative_to(PROJECT_ROOT))
+    _commit_all(target)
+    return target
+
+
+def _commit_all(repo: Path) -> None:
+    """`git init` (if needed) and commit everything in `repo`."""
+    git = ["git", "-c", "user.name=bench", "-c", "user.email=bench@localhost"]
+    for command in (["init", "-q"], ["add", "-A"], ["commit", "-qm", "bench"]):
+        subprocess.run([*git, *command], cwd=repo, check=True, capture_output=True)
+
+
+def noop_pipeline(target: Path, stages: int) -> Path:
+    """A DVC repository of `stages` chained stages that do nothing but write their output."""
+    target.mkdir(parents=True)
+    subprocess.run(["git", "init", "-q"], cwd=target, check=True)
+    subprocess.run([str(Path(sys.executable).parent / "dvc"), "init", "-q"], cwd=target,
+                   check=True)
+    chain = {f"s{i}": {"cmd": f"echo {i} > s{i}.txt", "deps": [f"s{i - 1}.txt"] if i else [],
+                       "outs": [f"s{i}.txt"]} for i in range(stages)}
+    (target / "dvc.yaml").write_text(yaml.safe_dump({"stages": chain}, sort_keys=False))
+    _commit_all(target)
+    return target
+
+
+def bench_dvc(work: Path) -> dict:
+    """`dvc repro -f` of the default pipeline in a copy of the project, against DVC's own cost:
+    `dvc repro -f` of as many no-op stages. Each after a first `dvc repro` (the store, DVC's
+    state); the pair measured alternately."""
+    env = user_env()
+    dvc = str(Path(sys.executable).parent / "dvc")
+    stages = len(STEPS) - len(TRIAL_STEPS) + UNROLLED_TRIALS * len(TRIAL_STEPS) + 1  # + report
+    repos = {"repro": copy_project(work / "dvc-project"),
+             "floor": noop_pipeline(work / "dvc-floor", stages)}
+    for repo in repos.values():
+        _run([dvc, "repro"], env, repo)
+    seconds = {name: _run([dvc, "repro", "-f"], env, repo)[0] for name, repo in repos.items()}
+    return {"dvc_repro_s": seconds["repro"], "dvc_floor_s": seconds["floor"],
+            "dvc_stages": stages}
+
+
+def entry_points() -> dict[str, str]:
+    """What each DVC stage's process imports before its work (`python -m pipeline.dvc_stages
+    STEP` loads its step's module), and the app's `python -m pipeline.run`."""
+    steps = {name: f"import pipeline.dvc_stages, {step.module}" for name, step in STEPS.items()}
+    return {**steps, "report": "import pipeline.dvc_report", "run": "import pipeline.run"}
 
 
 def bench_imports(repeats: int) -> dict:
-    """Import time of each stage entry point in a fresh interpreter (median), and the worst."""
+    """Import time of every DVC stage's entry point in a fresh interpreter (median), the worst."""
     result = {}
-    for module in STAGE_MODULES:
-        code = (f"import time; t = time.perf_counter(); import {module}; "
-                "print(time.perf_counter() - t)")
+    for name, statement in entry_points().items():
+        code = f"import time; t = time.perf_counter(); {statement}; print(time.perf_counter() - t)"
         times = [float(subprocess.run([sys.executable, "-c", code], cwd=PROJECT_ROOT,
                                       capture_output=True, text=True, check=True).stdout)
                  for _ in range(repeats)]
-        result[f"import_{module}_s"] = statistics.median(times)
+        result[f"import_{name}_s"] = statistics.median(times)
     result["import_max_s"] = max(result.values())
     return result
 
@@ -439,12 +526,22 @@ TABLE = (  # key, label, unit, target
     ("plan_vs_ipopt_time_ratio_two_pump", "plan / IPOPT time, two-pump", "", "<= 1.0"),
     ("plan_vs_ipopt_cost_ratio_two_pump", "plan / IPOPT cost, two-pump", "", "<= 1.01"),
     ("plan_nonparametric_one_pump_ms", "plan, nonparametric, one-pump", "ms", "< 100"),
+    ("plan_nonparametric_vs_parametric_ratio", "plan, nonparametric / parametric, one-pump", "",
+     "<= 3"),
     ("executor_frames_per_s", "executor", "frames/s", None),
     ("mj_step_steps_per_s", "bare mj_step", "steps/s", None),
     ("executor_vs_mj_step_ratio", "executor / mj_step physics steps per s", "", ">= 0.3"),
     ("default_job_s", "one default job, tracking on", "s", "< 10"),
+    ("default_job_untracked_s", "one default job, tracking off", "s", None),
+    ("default_job_compute_s", "its learning compute (fit, plan, execute, evaluate)", "s", None),
+    ("default_job_overhead_ratio", "job (tracking off) / its compute", "", "<= 2.5"),
+    ("tracking_cost_ratio", "job tracking on / off", "", "<= 1.5"),
     ("default_job_peak_mb", "peak memory of a job", "MB", None),
+    ("dvc_repro_s", "`dvc repro -f` of the default pipeline", "s", None),
+    ("dvc_floor_s", "`dvc repro -f` of as many no-op stages", "s", None),
+    ("dvc_repro_overhead_ratio", "(dvc repro - no-op floor) / default job", "", "<= 2"),
     ("sweep8_s", "8-job sweep, joblib, 2 workers", "s", "< 60"),
+    ("sweep8_vs_jobs_ratio", "sweep / (8 default jobs / 2 workers)", "", "<= 1.2"),
     ("import_max_s", "slowest stage entry point import", "s", "< 1.5"),
     ("plan_ms_horizon_75", "plan, horizon 75 frames", "ms", None),
     ("plan_ms_horizon_150", "plan, horizon 150 frames", "ms", None),
@@ -503,12 +600,16 @@ def main(argv: list[str] | None = None) -> int:
         local = planning_case(["model=nonparametric", "demo=one_pump"], work)
         results.update(bench_parametric(one, "one_pump", repeats))
         results.update(bench_parametric(two, "two_pump", repeats))
-        results.update(bench_nonparametric(local, repeats))
+        results.update(bench_nonparametric(local, one, repeats))
         results.update(bench_executor(one, our_plan(one), repeats))
         results.update(bench_horizons(one, (75, 150) if args.quick else (75, 150, 300), repeats))
         results.update(bench_lwr((1000, 10000) if args.quick else (1000, 10000, 100000), 75))
         results.update(bench_imports(1 if args.quick else 3))
         results.update(bench_jobs(work, 1 if args.quick else 3, args.quick))
+        if not args.quick:
+            results.update(bench_dvc(work))
+            results["dvc_repro_overhead_ratio"] = (
+                (results["dvc_repro_s"] - results["dvc_floor_s"]) / results["default_job_s"])
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(json.dumps(results, indent=2) + "\n")
     print(f"{results['date']}, {results['machine']}, commit {results['commit']}"

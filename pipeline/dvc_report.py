@@ -8,9 +8,10 @@ from __future__ import annotations
 
 from pipeline.dvc_stages import OUTPUTS, UNROLLED_TRIALS, stage_config
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
-from pipeline.job import report
+from pipeline.job import report, tracking_worker
 from pipeline.report import job_at, write_report
 from pipeline.steps.summary import summarize
+from pipeline.tracking.worker import Skipped
 
 
 @exit_on_input_error
@@ -19,8 +20,12 @@ from pipeline.steps.summary import summarize
 def main() -> None:
     """Summarise and report the job; SIGINT/SIGTERM stop it with one line, its runs KILLED."""
     config = stage_config()
-    summarize(config, OUTPUTS, UNROLLED_TRIALS)
-    report(config, OUTPUTS, UNROLLED_TRIALS)
+    with tracking_worker(config) as worker:  # MLflow's import overlaps the figures
+        summarize(config, OUTPUTS, UNROLLED_TRIALS)
+        try:
+            report(config, OUTPUTS, UNROLLED_TRIALS, worker=worker)
+        except Skipped as skip:  # a second `dvc repro` of a logged config: no new runs
+            print(skip.line)
     write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)",
                  stamped=False)
 

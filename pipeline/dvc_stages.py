@@ -50,7 +50,8 @@ def main(argv: list[str] | None = None) -> None:
         return write_params(PARAMS)
     step = STEPS[args.stage]
     if args.stage not in trial_names:
-        return step.run(stage_config(), OUTPUTS)
+        step.run(stage_config(), OUTPUTS)
+        return None
     if args.trial is None or not 1 <= args.trial <= UNROLLED_TRIALS:
         parser.error(f"{args.stage} needs a trial number 1..{UNROLLED_TRIALS}")
     run_trial_step(stage_config(), OUTPUTS, step, args.trial)

@@ -57,9 +57,18 @@ def imported_modules(path: Path) -> set[str]:
             for i in range(name.count(".") + 1)}
 
 
+def stub_modules(package: str, stub: Path) -> set[str]:
+    """The modules a package's `__init__.pyi` names (`lazy_loader` imports them on first use of
+    one of their names, so a user of the package may load any of them)."""
+    return {f"{package}.{node.module}" for node in ast.walk(ast.parse(stub.read_text()))
+            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module}
+
+
 def code_deps(*modules: str) -> list[str]:
-    """The project files these modules import, directly or not, relative to the project root."""
+    """The project files these modules import, directly or not, relative to the project root
+    (a lazily loading package's stub too: lazy_loader reads it)."""
     seen: dict[str, Path] = {}
+    files: set[Path] = set()
     todo = list(modules)
     while todo:
         name = todo.pop()
@@ -67,8 +76,13 @@ def code_deps(*modules: str) -> list[str]:
         if name in seen or path is None:
             continue
         seen[name] = path
+        files.add(path)
         todo.extend(imported_modules(path))
-    return sorted(p.relative_to(PROJECT_ROOT).as_posix() for p in set(seen.values()))
+        stub = path.with_suffix(".pyi")
+        if path.name == "__init__.py" and stub.is_file():
+            files.add(stub)
+            todo.extend(stub_modules(name, stub))
+    return sorted(p.relative_to(PROJECT_ROOT).as_posix() for p in files)
 
 
 def data_path(path: str) -> str:

@@ -9,7 +9,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline.config import TrackingConfig, validate
 from pipeline.errors import exit_on_input_error
-from pipeline.job import tracking_uri
+from pipeline.tracking.worker import tracking_uri
 
 
 class CreateTrackingStore(Callback):

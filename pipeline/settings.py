@@ -13,12 +13,11 @@ import numpy as np
 
 from pipeline.config import Config, StateWeights, plain
 from pipeline.project import user_path
-from stages.evaluate import AdjustSettings, EvaluationSettings, SearchSettings
-from stages.execute import ExecutionSettings
+
+# The stage packages load a module when a name of it is first used (lazy_loader): a step's
+# process imports the libraries of the settings it builds, not of every stage's.
+from stages import evaluate, execute, fit, plan
 from stages.execute.world import build_world, pendulum_length
-from stages.fit import LocalModelSettings, catch_hand_response
-from stages.fit.bandwidths import BandwidthSearch
-from stages.plan import DataSupport, PlannerSettings
 from stages.robot import RobotSettings
 from stages.task import Eq6Weights
 from stages.vocabulary import FRAME_DT, BalancePolicy
@@ -84,18 +83,18 @@ def reward(config: Config) -> Eq6Weights:
                       transition=_in_state_order(p.transition_weights))
 
 
-def local_model(config: Config) -> LocalModelSettings:
+def local_model(config: Config) -> fit.LocalModelSettings:
     """The nonparametric model's settings."""
     m = config.model.lwr
-    search = BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps,
+    search = fit.BandwidthSearch(tuple(m.search.multipliers), m.search.folds, m.search.sweeps,
                              plain(m.search.split), plain(m.search.rule))
     fixed = None if m.bandwidths is None else tuple(m.bandwidths)
-    return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
+    return fit.LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
                               search=search, bandwidths=fixed, inputs=tuple(plain(m.inputs)),
                               required=tuple(plain(m.required)), local_form=plain(m.local_form))
 
 
-def planner(config: Config, balance: BalancePolicy | None = None) -> PlannerSettings:
+def planner(config: Config, balance: BalancePolicy | None = None) -> plan.PlannerSettings:
     """The planner's settings, the hand's limits from the robot's model, and with `balance`
     the hand's motion in its catch (over `planner.catch_horizon_s`)."""
     p = config.planner
@@ -103,42 +102,42 @@ def planner(config: Config, balance: BalancePolicy | None = None) -> PlannerSett
     catch = ()
     if balance is not None and p.catch_horizon_s > 0:
         frames = round(p.catch_horizon_s / FRAME_DT)
-        catch = tuple(map(tuple, catch_hand_response(balance, frames).tolist()))
-    return PlannerSettings(
+        catch = tuple(map(tuple, fit.catch_hand_response(balance, frames).tolist()))
+    return plan.PlannerSettings(
         knot_spacing_frames=p.knot_spacing_frames, reward=reward(config),
         workspace_m=world.workspace, workspace_margin_m=p.workspace_margin_m,
         workspace_weight=p.workspace_weight, accel_limit=world.accel_limit,
         braking_accel=p.braking_fraction * world.accel_limit,
         max_iterations=p.max_iterations, capture_angle=config.capture.angle_rad,
         capture_velocity=config.capture.velocity_rad_s,
-        support=DataSupport(weight=p.support.weight, min_relative=p.support.min_relative),
+        support=plan.DataSupport(weight=p.support.weight, min_relative=p.support.min_relative),
         step_weight=p.step_weight, catch_response=catch,
     )
 
 
-def execution(config: Config) -> ExecutionSettings:
+def execution(config: Config) -> execute.ExecutionSettings:
     """How a trial runs: the capture region and the length of the balancing phase."""
-    return ExecutionSettings(
+    return execute.ExecutionSettings(
         capture_angle=config.capture.angle_rad, capture_velocity=config.capture.velocity_rad_s,
         balance_s=config.success.hold_s + BALANCE_MARGIN_S,
     )
 
 
-def evaluation(config: Config) -> EvaluationSettings:
+def evaluation(config: Config) -> evaluate.EvaluationSettings:
     """The success criterion and the Eq. 6 weights of the reported cost."""
-    return EvaluationSettings(
+    return evaluate.EvaluationSettings(
         hold_s=config.success.hold_s, success_angle=config.success.angle_rad,
         capture_angle=config.capture.angle_rad, reward=reward(config),
     )
 
 
-def adjust(config: Config) -> AdjustSettings:
+def adjust(config: Config) -> evaluate.AdjustSettings:
     """The direct task-level learning settings."""
     a = config.adjust
-    return AdjustSettings(
+    return evaluate.AdjustSettings(
         strategy=plain(a.strategy), initial=a.initial, step=a.step,
         min_height_gain=a.stall.min_height_gain,
         min_parameter_change=a.stall.min_parameter_change,
         min_plan_change=a.stall.min_plan_change,
-        candidates={plain(name): SearchSettings(c.initial, c.step)
+        candidates={plain(name): evaluate.SearchSettings(c.initial, c.step)
                     for name, c in a.candidates.items()})

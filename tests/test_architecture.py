@@ -4,6 +4,7 @@ outside its module, and dvc.yaml generated from the step sequence with complete 
 from __future__ import annotations
 
 import ast
+import importlib
 import json
 import os
 import shutil
@@ -50,14 +51,33 @@ def test_the_contract_breaks_when_a_stage_imports_pipeline(tmp_path):
     assert "stages import nothing from pipeline BROKEN" in result.stdout
 
 
+LAZY_EXPORTS = "__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)"
+
+
 def _is_re_export(node: ast.stmt) -> bool:
-    """A docstring, an import, or the `__all__` list."""
+    """A docstring, an import, the `__all__` list, or lazy_loader's re-export of the names of
+    the package's `__init__.pyi`."""
     if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
         return True
     if isinstance(node, ast.Import | ast.ImportFrom):
         return True
+    if ast.unparse(node) == LAZY_EXPORTS:
+        return True
     return isinstance(node, ast.Assign) and [getattr(t, "id", None) for t in node.targets] \
         == ["__all__"]
+
+
+@pytest.mark.parametrize("path", sorted(PROJECT_ROOT.glob("stages/*/__init__.pyi")),
+                         ids=lambda p: p.relative_to(PROJECT_ROOT).as_posix())
+def test_a_lazy_package_exports_what_its_stub_names(path):
+    """Every name of a stage package's stub is there at run time, from the module it names."""
+    package = importlib.import_module(path.parent.relative_to(PROJECT_ROOT).as_posix()
+                                      .replace("/", "."))
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, ast.ImportFrom):
+            module = importlib.import_module(f"{package.__name__}.{node.module}")
+            for alias in node.names:
+                assert getattr(package, alias.name) is getattr(module, alias.name)
 
 
 @pytest.mark.parametrize("path", [p for p in _sources(*PACKAGES) if p.name == "__init__.py"],

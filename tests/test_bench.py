@@ -11,9 +11,12 @@ from pipeline import bench
 
 KEYS = ("plan_parametric_one_pump_ms", "ipopt_parametric_one_pump_ms", "plan_vs_ipopt_time_ratio",
         "plan_vs_ipopt_cost_ratio", "plan_nonparametric_one_pump_ms", "executor_vs_mj_step_ratio",
-        "default_job_s", "sweep8_s", "plan_parametric_two_pump_ms",
+        "default_job_s", "plan_parametric_two_pump_ms",
         "ipopt_parametric_two_pump_ms", "plan_time_horizon_exponent", "lwr_query_ms_1k",
-        "lwr_query_ms_10k", "lwr_query_size_exponent", "default_job_peak_mb", "import_max_s")
+        "lwr_query_ms_10k", "lwr_query_size_exponent", "default_job_peak_mb", "import_max_s",
+        "default_job_untracked_s", "default_job_compute_s", "default_job_overhead_ratio",
+        "tracking_cost_ratio", "plan_nonparametric_vs_parametric_ratio", "import_fit_s",
+        "import_report_s")  # --quick leaves out the sweep and `dvc repro`
 
 
 def test_without_casadi_the_bench_says_how_to_install_it(monkeypatch, capsys, tmp_path):
@@ -41,13 +44,22 @@ def test_the_quick_bench_writes_every_key(tmp_path):
     assert abs(results["plan_vs_ipopt_cost_ratio"] - 1.0) < 0.01
 
 
-def test_stage_entry_points_leave_the_heavy_libraries_to_their_work():
-    """Importing a stage entry point loads neither scikit-learn nor python-control (about 1 s
-    each): they come with the fit and the balance design that use them (the import target)."""
+# The libraries a stage process may load before its work, beyond numpy, scipy, OmegaConf and
+# MuJoCo: python-control for the LQR (it brings matplotlib itself), filterpy for the
+# estimator; MLflow and Rerun are loaded by the report's work, scikit-learn by the
+# nonparametric model's.
+HEAVY = {"sklearn", "control", "matplotlib", "filterpy", "mlflow", "rerun", "hydra"}
+ALLOWED = {"fit": {"control", "matplotlib"}, "execute": {"filterpy"}, "run": {"hydra"}}
+
+
+@pytest.mark.parametrize("name", bench.entry_points())
+def test_a_stage_entry_point_imports_only_the_libraries_its_stage_uses(name):
+    """Each DVC stage's process (and the app's) loads the heavy libraries its own work uses
+    and no other: a step importing another step's libraries would pay seconds for nothing."""
     import subprocess
 
-    code = ("import sys; import " + ", ".join(bench.STAGE_MODULES) + "; "
-            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sklearn', 'control'}))")
+    code = (bench.entry_points()[name] + "; import sys; "
+            "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))")
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            check=True, cwd=bench.PROJECT_ROOT).stdout.strip()
-    assert loaded == "[]"
+                            check=True, cwd=bench.PROJECT_ROOT).stdout.split()
+    assert set(loaded) & HEAVY == ALLOWED.get(name, set())

@@ -298,8 +298,9 @@ def _start_paused(args: list[str], point: str, marker: Path) -> subprocess.Popen
 def _wait_paused(proc: subprocess.Popen, marker: Path, timeout: float = PAUSED_S) -> None:
     """Wait until the job has written the pause point's marker; fail if it ends first.
 
-    The job then waits there for a signal, so whatever the test sends next arrives at that
-    point however slow the machine is.
+    The job (or, for a point of its logging, its tracking worker, a child of the job's
+    process) then waits there for a signal, so whatever the test sends the job next arrives at
+    that point however slow the machine is.
     """
     deadline = time.monotonic() + timeout
     while not marker.exists():
@@ -311,7 +312,14 @@ def _wait_paused(proc: subprocess.Popen, marker: Path, timeout: float = PAUSED_S
             _, _, err = _finish(proc)
             pytest.fail(f"no {marker.name} within {timeout} s:\n{err[-3000:]}")
         time.sleep(0.05)
-    assert marker.read_text().split() == [str(proc.pid)]
+    [pid] = marker.read_text().split()
+    assert int(pid) == proc.pid or _parent_pid(int(pid)) == proc.pid
+
+
+def _parent_pid(pid: int) -> int:
+    """The parent process of a running process (Linux's /proc)."""
+    stat = Path(f"/proc/{pid}/stat").read_text()
+    return int(stat.rsplit(")", 1)[1].split()[1])
 
 
 def _assert_interrupted(proc: subprocess.Popen, signum: int) -> None:
@@ -352,7 +360,8 @@ def test_signal_mid_trial_leaves_no_run_and_no_files(tmp_path, signum):
     proc.send_signal(signum)
     _assert_interrupted(proc, signum)
     assert list(out.iterdir()) == []  # neither the job folder nor its staging folder
-    assert _client(uri).get_experiment_by_name("sig") is not None  # created before the trials
+    # The tracking worker may or may not have created the store meanwhile (whole, if it did:
+    # its creation holds signals back); either way it holds no run.
     assert _runs(uri, "sig") == []
 
 

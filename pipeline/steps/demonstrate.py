@@ -9,12 +9,19 @@ import numpy as np
 
 from pipeline import io, settings
 from pipeline.config import Config
+from pipeline.motion_cache import cached_motion, motion_key
 from pipeline.project import user_path
 from pipeline.steps.ingest import ingest_balance, ingest_swing_up
 from pipeline.steps.layout import DEMO_SEED, rng_for
 from stages.execute.world import build_world
 from stages.ingest import read_recording
-from stages.ingest.demonstrator import Recording, demonstrate_balancing, demonstrate_swing_up
+from stages.ingest.demonstrator import (
+    Recording,
+    balancing_motion,
+    draw_wavering,
+    record,
+    swing_up_motion,
+)
 
 
 def check_user_files(config: Config) -> None:
@@ -45,6 +52,17 @@ def copy_user_file(config: Config, source: str, target: Path,
     io.write_bytes(target, path.read_bytes())
 
 
+def designed_swing_up(config: Config) -> Recording:
+    """The synthetic demonstrator's swing-up without noise, from the cache when it has it."""
+    human = config.demo.demonstrator
+    args = (human.pumps, human.length_m, human.hand_range_m, list(settings.capture(config)),
+            human.balance_after_s, human.pump_accel_m_s2)
+    key = motion_key("swing_up", args=args)
+    return cached_motion(key, lambda: swing_up_motion(
+        human.pumps, human.length_m, human.hand_range_m, settings.capture(config),
+        human.balance_after_s, human.pump_accel_m_s2))
+
+
 def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     """The demonstration files in `job/demo/`: the user's, or the synthetic demonstrator's.
 
@@ -59,15 +77,17 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if d.balance_path:
         copy_user_file(config, d.balance_path, balance_path, ingest_balance)
     if not d.path:
-        rec = demonstrate_swing_up(human.pumps, human.length_m, human.hand_range_m,
-                                   settings.capture(config), human.balance_after_s,
-                                   human.angle_noise_rad, human.position_noise_m,
-                                   rng_for(config, DEMO_SEED, 0), human.pump_accel_m_s2)
-        write_recording(swing_path, rec)
+        write_recording(swing_path, record(designed_swing_up(config), human.angle_noise_rad,
+                                           human.position_noise_m,
+                                           rng_for(config, DEMO_SEED, 0)))
     if not d.balance_path:
-        rec = demonstrate_balancing(settings.balancing_length(config), human.balance_data_s,
-                                    human.balance_push_rad_s, human.balance_hand_noise_m_s2,
-                                    human.angle_noise_rad, human.position_noise_m,
-                                    rng_for(config, DEMO_SEED, 1))
-        write_recording(balance_path, rec)
+        rng = rng_for(config, DEMO_SEED, 1)
+        wavering = draw_wavering(human.balance_data_s, human.balance_push_rad_s, rng)
+        args = (settings.balancing_length(config), human.balance_data_s,
+                human.balance_hand_noise_m_s2)
+        key = motion_key("balancing", args=args, freq=wavering.freq, phase=wavering.phase,
+                         pushes=wavering.pushes)
+        motion = cached_motion(key, lambda: balancing_motion(*args, wavering))
+        write_recording(balance_path, record(motion, human.angle_noise_rad,
+                                             human.position_noise_m, rng))
     return swing_path, balance_path

@@ -10,6 +10,8 @@ declared here too: `pipeline.dvcfile` writes dvc.yaml from them.
 from __future__ import annotations
 
 import importlib
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -20,6 +22,7 @@ from pipeline.steps.layout import learner_before, trial_dir
 from pipeline.steps.summary import summarize
 
 PREVIOUS, THIS = "{prev}", "{k}"  # trial placeholders in the declared paths
+TIMINGS = "timings.json"  # an in-process job's step times (the bench reads them)
 
 
 @dataclass(frozen=True)
@@ -42,9 +45,13 @@ class Step:
         """The module holding the step's function."""
         return f"pipeline.steps.{self.name}"
 
-    def run(self, config: Config, job: Path, *trial: int) -> None:
-        """Run the step on a job directory (trial steps take the trial number)."""
-        getattr(importlib.import_module(self.module), self.name)(config, Path(job), *trial)
+    def run(self, config: Config, job: Path, *trial: int) -> float:
+        """Run the step on a job directory (trial steps take the trial number); the seconds
+        its work took, its module's imports not counted."""
+        work = getattr(importlib.import_module(self.module), self.name)
+        begin = time.perf_counter()
+        work(config, Path(job), *trial)
+        return time.perf_counter() - begin
 
 
 DEMONSTRATE = Step(
@@ -99,7 +106,8 @@ def run_trial_step(config: Config, job: Path, step: Step, k: int) -> None:
     taken from trial k-1, any other output marks the trial skipped.
     """
     if trial_needed(config, job, k):
-        return step.run(config, job, k)
+        step.run(config, job, k)
+        return
     for path in step.writes:
         out = Path(job) / path.replace(THIS, str(k))
         if path in step.carries:
@@ -110,17 +118,28 @@ def run_trial_step(config: Config, job: Path, step: Step, k: int) -> None:
             io.write_json(out, {"skipped": True})
 
 
-def run_trials(config: Config, job: Path) -> dict:
-    """The whole job in-process: the demonstration, then trials until success or trials.max."""
+def run_trials(config: Config, job: Path, between: Callable[[], None] | None = None) -> dict:
+    """The whole job in-process: the demonstration, then trials until success or trials.max.
+
+    `between` is called after each step (the tracking worker's verdict may stop the job).
+    `timings.json` gets each step's seconds summed over the trials, imports not counted, and
+    `compute_s`, the learning's: the trial steps' sum.
+    """
     job = Path(job)
-    DEMONSTRATE.run(config, job)
-    INGEST.run(config, job)
+    between = between or (lambda: None)
+    seconds: dict[str, float] = {}
+    for step in (DEMONSTRATE, INGEST):
+        seconds[step.name] = step.run(config, job)
+        between()
     for k in range(1, config.trials.max + 1):
         for step in TRIAL_STEPS:
-            step.run(config, job, k)
+            seconds[step.name] = seconds.get(step.name, 0.0) + step.run(config, job, k)
+            between()
         # A test may hold the job here, trial k's outputs staged (pipeline.pause); else a no-op.
         pause_point("trial_done")
         if learner_before(job, k + 1).succeeded:
             break
+    compute = sum(seconds[step.name] for step in TRIAL_STEPS)
+    io.write_json(job / TIMINGS, {"steps_s": seconds, "compute_s": compute})
     return summarize(config, job, config.trials.max)
 

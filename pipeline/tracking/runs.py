@@ -23,8 +23,6 @@ from pipeline.project import project_commit
 from pipeline.tracking.params import flatten, trial_metrics
 from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
 
-PARAMS_PER_BATCH = 100
-METRICS_PER_BATCH = 1000
 CHOICE_TAGS = ("model", "demo", "adjust", "robot", "seed")
 TRIAL_FILES = ("trial.png", "record.npz", "plan.npz", "evaluation.json", "model.json",
                "trial.rrd")
@@ -46,19 +44,14 @@ def _store_call(call: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
 
 def _log_batch(client, run_id: str, params: dict[str, str] | None = None,
                metrics: list[tuple[str, float, int]] | None = None) -> None:
-    """Log params and (key, value, step) metrics in as few log_batch calls as the limits allow.
-
-    Each store call holds SIGINT/SIGTERM back (see `_store_call`).
-    """
+    """Log params and (key, value, step) metrics in one log_batch call (MLflow splits it where
+    its limits ask), with SIGINT/SIGTERM held back (see `_store_call`)."""
     from mlflow.entities import Metric, Param
 
     stamp = int(time.time() * 1000)
-    items = [Param(k, v) for k, v in (params or {}).items()]
-    for i in range(0, len(items), PARAMS_PER_BATCH):
-        _store_call(client.log_batch, run_id, params=items[i:i + PARAMS_PER_BATCH])
-    points = [Metric(k, v, stamp, step) for k, v, step in (metrics or [])]
-    for i in range(0, len(points), METRICS_PER_BATCH):
-        _store_call(client.log_batch, run_id, metrics=points[i:i + METRICS_PER_BATCH])
+    _store_call(client.log_batch, run_id,
+                params=[Param(k, v) for k, v in (params or {}).items()],
+                metrics=[Metric(k, v, stamp, step) for k, v, step in (metrics or [])])
 
 
 def _log_files(client, run_id: str, paths: list[Path], artifact_path: str | None = None) -> None:

@@ -12,20 +12,8 @@ with `auto`, the one of them that best explains the observed deviation from the 
 (`stages.evaluate.choice`).
 """
 
-from stages.evaluate.adjust import AdjustSettings, Chooser, ParameterChoice, SearchSettings
-from stages.evaluate.energy import energy_direction, excess_energy_at_switch
-from stages.evaluate.evaluation import (
-    EvaluationSettings,
-    balanced_seconds,
-    evaluate_trial,
-    went_over_the_top,
-)
-from stages.evaluate.search import SEARCH_FLOOR, next_learner_state
-from stages.evaluate.stall import plan_change, stall_reasons
+import lazy_loader
 
-__all__ = [
-    "AdjustSettings", "Chooser", "EvaluationSettings", "ParameterChoice", "SEARCH_FLOOR",
-    "SearchSettings", "balanced_seconds", "energy_direction", "evaluate_trial",
-    "excess_energy_at_switch", "next_learner_state", "plan_change", "stall_reasons",
-    "went_over_the_top",
-]
+# The names of __init__.pyi, each module imported when a name of it is first used: a stage
+# process loads its own stage's libraries only.
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -8,12 +8,8 @@ balance or parking) passes the hand's safety envelope: within its acceleration l
 more than it can still brake to a stop inside its workspace (`braking_envelope`).
 """
 
-from stages.execute.envelope import braking_envelope
-from stages.execute.servos import HandServo, MassServo, ModelServo
-from stages.execute.trial import PARK_BANDWIDTH, ExecutionSettings, execute
-from stages.execute.vision import vision_timing
+import lazy_loader
 
-__all__ = [
-    "ExecutionSettings", "HandServo", "MassServo", "ModelServo", "PARK_BANDWIDTH",
-    "braking_envelope", "execute", "vision_timing",
-]
+# The names of __init__.pyi, each module imported when a name of it is first used: a stage
+# process loads its own stage's libraries only.
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from stages.execute.envelope import braking_envelope
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
 from stages.execute.servos import MassServo, ModelServo
+from stages.execute.settings import ExecutionSettings
 from stages.execute.vision import vision_timing
 from stages.execute.world import World, build_world, pendulum_length
 from stages.robot import RobotSettings
@@ -19,15 +19,6 @@ from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
 # After the open-loop motion, if the balance controller has not taken over, the hand is
 # brought to rest at the centre by a critically damped reference (rad/s).
 PARK_BANDWIDTH = 4.0
-
-
-@dataclass(frozen=True)
-class ExecutionSettings:
-    """How a trial runs: capture region (§5), length of the balancing phase."""
-
-    capture_angle: float
-    capture_velocity: float
-    balance_s: float
 
 
 def execute(

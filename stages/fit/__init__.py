@@ -11,43 +11,8 @@ Balance: a local linear model of the Eq. 3 form fitted to balancing data; its LQ
 `control.dlqr` with the Eq. 4 weights gives the Eq. 5 policy.
 """
 
-from stages.fit.balance import balance_gain, balance_system, catch_hand_response, fit_balance
-from stages.fit.hand_source import HAND_SOURCES, hand_source
-from stages.fit.nonparametric import (
-    LWR_PERIODIC,
-    LocalModelSettings,
-    affine_input,
-    fit_nonparametric,
-    local_model,
-    lwr_data,
-)
-from stages.fit.parametric import (
-    eq1_regression_data,
-    eq1_residual,
-    fit_parametric,
-    model_angle,
-    window_sums,
-)
-from stages.fit.regression import linear_coefficients
-from stages.fit.rows import (
-    FRAME,
-    ROW_COLUMNS,
-    THETA_DOT_K,
-    THETA_DOT_NEXT,
-    THETA_K,
-    THETA_NEXT,
-    TRIAL,
-    U_K,
-    training_rows,
-)
-from stages.fit.servo import fit_servo, plannable_servo
-from stages.fit.task_model import fit_task_model
+import lazy_loader
 
-__all__ = [
-    "FRAME", "HAND_SOURCES", "LWR_PERIODIC", "LocalModelSettings", "ROW_COLUMNS",
-    "THETA_DOT_K", "THETA_DOT_NEXT", "THETA_K", "THETA_NEXT", "TRIAL", "U_K", "affine_input",
-    "balance_gain", "balance_system", "catch_hand_response", "eq1_regression_data",
-    "eq1_residual", "fit_balance", "fit_nonparametric", "fit_parametric", "fit_servo",
-    "fit_task_model", "hand_source", "linear_coefficients", "local_model", "lwr_data",
-    "model_angle", "plannable_servo", "training_rows", "window_sums",
-]
+# The names of __init__.pyi, each module imported when a name of it is first used: a stage
+# process loads its own stage's libraries only.
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

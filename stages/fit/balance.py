@@ -1,4 +1,4 @@
-"""The balance policy (§5): Eq. 3 fitted to balancing data, its Eq. 5 LQR gain, its catch.
+"""The balance policy (§5): Eq. 3 fitted to balancing data and its Eq. 5 LQR gain.
 
 A local linear model of the Eq. 3 form is fitted to balancing data; its LQR gain from
 `control.dlqr` with the Eq. 4 weights gives the Eq. 5 policy.
@@ -6,35 +6,12 @@ A local linear model of the Eq. 3 form is fitted to balancing data; its LQR gain
 
 from __future__ import annotations
 
+import control
 import numpy as np
 
+from stages.fit.closed_loop import balance_system
 from stages.fit.regression import linear_coefficients
-from stages.vocabulary import FRAME_DT, BalanceData, BalancePolicy
-
-
-def balance_system(coefficients: np.ndarray, dt: float = FRAME_DT,
-                   servo: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Discrete (A, B) for (theta, theta_dot, x, x_dot) with Eq. 3 as the theta_dot row.
-
-    The other rows integrate with forward Euler at the 60 Hz frame time; with the paper's Eq. 3
-    coefficients and Eq. 4 weights this reproduces the paper's Eq. 5 gains. With a servo model
-    (`fit_servo`: the hand's acceleration over frame k is a[k] = p1 a[k-1] + p2 a[k-2] +
-    b0 u[k] + b1 u[k-1]) the state also carries a[k-1], a[k-2] and u[k-1], and Eq. 3's hand
-    term acts through a[k] (the balancing data's accelerations are the hand's own).
-    """
-    a = np.array([[1.0, dt, 0.0, 0.0], coefficients[:4], [0.0, 0.0, 1.0, dt], [0.0, 0.0, 0.0, 1.0]])
-    b = np.array([[0.0], [coefficients[4]], [0.0], [dt]])
-    if servo is None:
-        return a, b
-    p1, p2, b0, b1 = servo
-    accel_row = np.array([p1, p2, b1])  # a[k] on (a[k-1], a[k-2], u[k-1]), plus b0 u[k]
-    big_a = np.zeros((7, 7))
-    big_a[:4, :4] = a
-    big_a[:4, 4:] = b @ accel_row[None, :]
-    big_a[4, 4:] = accel_row  # the next a[k-1] is a[k]
-    big_a[5, 4] = 1.0  # the next a[k-2] is a[k-1]
-    big_b = np.vstack([b * b0, [[b0]], [[0.0]], [[1.0]]])  # the next u[k-1] is u[k]
-    return big_a, big_b
+from stages.vocabulary import BalanceData, BalancePolicy
 
 
 def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
@@ -43,38 +20,10 @@ def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
 
     With a servo model the gain has three more entries, on a[k-1], a[k-2], u[k-1] (unweighted).
     """
-    # Imported here: python-control is slow to import and only the balance fit needs it.
-    import control
-
     a, b = balance_system(np.asarray(coefficients, dtype=float), servo=servo)
     weights = np.diag([*q, 0.0, 0.0, 0.0][: a.shape[0]])
     gain, _, _ = control.dlqr(a, b, weights, np.array([[r]]))
     return np.asarray(gain).ravel()
-
-
-def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
-    """The hand's position over `frames` frames of a catch by the balance policy: (frames, 2).
-
-    The catch is Eq. 3 closed by Eq. 5, from a unit hand offset (column 0) and a unit hand
-    velocity (column 1) with the pendulum upright and at rest and the servo at rest.
-
-    The closed loop is linear, so a catch of the hand handed over at (x, x_dot) takes it to
-    `response @ (x, x_dot)`, plus the part of where the pendulum arrives (which Δθ moves, and
-    the planner's catch term leaves out).
-    """
-    servo = None if policy.servo is None else np.asarray(policy.servo, dtype=float)
-    a, b = balance_system(np.asarray(policy.coefficients, dtype=float), servo=servo)
-    if np.size(policy.gain) != a.shape[0]:
-        raise ValueError(f"a balance gain of {np.size(policy.gain)} entries for a state of "
-                         f"{a.shape[0]}: the policy's servo model is missing")
-    closed = a - b @ np.asarray(policy.gain, dtype=float)[None, :]
-    state = np.zeros((a.shape[0], 2))
-    state[2, 0] = state[3, 1] = 1.0
-    response = np.empty((frames, 2))
-    for k in range(frames):
-        response[k] = state[2]
-        state = closed @ state
-    return response
 
 
 def fit_balance(data: BalanceData, q: list[float], r: float,

@@ -6,13 +6,8 @@ hand acceleration are estimated with smoothing splines (penalty from the `smooth
 the swing-up ends where the demonstration enters the capture region (§5).
 """
 
-from stages.ingest.balancing import ingest_balancing
-from stages.ingest.demonstration import MIN_SWING_S, ingest_demonstration
-from stages.ingest.froude import froude_rescaled
-from stages.ingest.recording import COLUMNS, read_recording
-from stages.ingest.smoothing import smooth
+import lazy_loader
 
-__all__ = [
-    "COLUMNS", "MIN_SWING_S", "froude_rescaled", "ingest_balancing", "ingest_demonstration",
-    "read_recording", "smooth",
-]
+# The names of __init__.pyi, each module imported when a name of it is first used: a stage
+# process loads its own stage's libraries only.
+__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -129,14 +129,33 @@ def count_half_swings(theta: np.ndarray) -> int:
     return int(np.sum(np.diff(np.sign(moving)) != 0))
 
 
-def _record(t: np.ndarray, theta: np.ndarray, x: np.ndarray, angle_noise: float,
-            position_noise: float, rng: np.random.Generator) -> Recording:
-    """Sample as the vision system does: positions only, with measurement noise."""
+def record(motion: Recording, angle_noise: float, position_noise: float,
+           rng: np.random.Generator) -> Recording:
+    """Sample a motion as the vision system does: positions only, with measurement noise."""
     return Recording(
-        t=t,
-        theta=theta + rng.normal(0.0, angle_noise, t.size),
-        x=x + rng.normal(0.0, position_noise, t.size),
+        t=motion.t,
+        theta=motion.theta + rng.normal(0.0, angle_noise, motion.t.size),
+        x=motion.x + rng.normal(0.0, position_noise, motion.t.size),
     )
+
+
+def swing_up_motion(pumps: int, length: float, hand_range: float,
+                    capture: tuple[float, float], balance_after: float,
+                    pump_accel: float | None = None) -> Recording:
+    """The human's swing-up with `pumps` pumps, then `balance_after` s of balancing, at 60 Hz
+    and without noise: a function of its arguments only (`design_swing_up`'s, and the rest)."""
+    swing = design_swing_up(pumps, length, hand_range, capture, pump_accel)
+    duration = swing.t[-1]
+    gain = human_balance_gain(length)
+    balance = _simulate(
+        lambda t, s: point_mass_dynamics(s, float(-gain @ s), length), swing.y[:, -1],
+        max(balance_after, FRAME_DT),
+    )
+    n_frames = int(np.floor((duration + balance_after) / FRAME_DT)) + 1
+    t = np.arange(n_frames) * FRAME_DT
+    states = np.where(t <= duration, swing.sol(np.minimum(t, duration)),
+                      balance.sol(np.clip(t - duration, 0.0, balance.t[-1])))
+    return Recording(t=t, theta=states[0], x=states[2])
 
 
 def demonstrate_swing_up(
@@ -151,18 +170,54 @@ def demonstrate_swing_up(
     pump_accel: float | None = None,
 ) -> Recording:
     """A recorded human swing-up with `pumps` pumps, then `balance_after` s of balancing."""
-    swing = design_swing_up(pumps, length, hand_range, capture, pump_accel)
-    duration = swing.t[-1]
+    motion = swing_up_motion(pumps, length, hand_range, capture, balance_after, pump_accel)
+    return record(motion, angle_noise, position_noise, rng)
+
+
+@dataclass(frozen=True)
+class Wavering:
+    """The random part of a balancing demonstration: the hand's tones and the pushes."""
+
+    freq: np.ndarray  # Hz
+    phase: np.ndarray  # rad
+    pushes: np.ndarray  # rad/s, one every `PUSH_EVERY_S`
+
+
+PUSH_EVERY_S = 2.0
+N_TONES = 12
+
+
+def draw_wavering(duration: float, push_std: float, rng: np.random.Generator) -> Wavering:
+    """The hand's tones (0.2-3 Hz) and the pushes (std `push_std`) of `duration` s."""
+    freq = rng.uniform(0.2, 3.0, N_TONES)
+    phase = rng.uniform(0.0, 2 * np.pi, N_TONES)
+    pushes = rng.normal(0.0, push_std, int(np.ceil(duration / PUSH_EVERY_S)))
+    return Wavering(freq, phase, pushes)
+
+
+def balancing_motion(length: float, duration: float, hand_noise_std: float,
+                     wavering: Wavering) -> Recording:
+    """The balanced pendulum's motion at 60 Hz without noise: a function of its arguments."""
     gain = human_balance_gain(length)
-    balance = _simulate(
-        lambda t, s: point_mass_dynamics(s, float(-gain @ s), length), swing.y[:, -1],
-        max(balance_after, FRAME_DT),
-    )
-    n_frames = int(np.floor((duration + balance_after) / FRAME_DT)) + 1
-    t = np.arange(n_frames) * FRAME_DT
-    states = np.where(t <= duration, swing.sol(np.minimum(t, duration)),
-                      balance.sol(np.clip(t - duration, 0.0, balance.t[-1])))
-    return _record(t, states[0], states[2], angle_noise, position_noise, rng)
+    amplitude = hand_noise_std * np.sqrt(2.0 / N_TONES)
+    freq, phase = wavering.freq, wavering.phase
+
+    def wavering_dynamics(time: float, s: np.ndarray) -> np.ndarray:
+        """The balanced pendulum's dynamics with the hand's smooth random wavering on top."""
+        wobble = amplitude * np.sum(np.sin(2 * np.pi * freq * time + phase))
+        return point_mass_dynamics(s, float(-gain @ s) + wobble, length)
+
+    t = np.arange(int(round(duration / FRAME_DT))) * FRAME_DT
+    state, pieces = np.zeros(4), []
+    for i, push in enumerate(wavering.pushes):
+        state = state + np.array([0.0, push, 0.0, 0.0])
+        sol = solve_ivp(wavering_dynamics, (i * PUSH_EVERY_S, (i + 1) * PUSH_EVERY_S), state,
+                        dense_output=True, rtol=1e-8, atol=1e-10, max_step=FRAME_DT)
+        pieces.append(sol)
+        state = sol.y[:, -1]
+    index = np.minimum((t / PUSH_EVERY_S).astype(int), len(pieces) - 1)
+    states = np.stack([pieces[i].sol(time) for i, time in zip(index, t, strict=True)], axis=1)
+    return Recording(t=t, theta=states[0], x=states[2])
 
 
 def demonstrate_balancing(
@@ -183,27 +238,6 @@ def demonstrate_balancing(
     unmodelled disturbance for a 60 Hz regression to confuse with the state. Occasional small
     pushes (std `push_std` of angular velocity, every 2 s) keep the pendulum moving.
     """
-    gain = human_balance_gain(length)
-    n_tones = 12
-    freq = rng.uniform(0.2, 3.0, n_tones)
-    phase = rng.uniform(0.0, 2 * np.pi, n_tones)
-    amplitude = hand_noise_std * np.sqrt(2.0 / n_tones)
-    push_every = 2.0
-    pushes = rng.normal(0.0, push_std, int(np.ceil(duration / push_every)))
-
-    def wavering(time: float, s: np.ndarray) -> np.ndarray:
-        """The balanced pendulum's dynamics with the hand's smooth random wavering on top."""
-        wobble = amplitude * np.sum(np.sin(2 * np.pi * freq * time + phase))
-        return point_mass_dynamics(s, float(-gain @ s) + wobble, length)
-
-    t = np.arange(int(round(duration / FRAME_DT))) * FRAME_DT
-    state, pieces = np.zeros(4), []
-    for i, push in enumerate(pushes):
-        state = state + np.array([0.0, push, 0.0, 0.0])
-        sol = solve_ivp(wavering, (i * push_every, (i + 1) * push_every), state,
-                        dense_output=True, rtol=1e-8, atol=1e-10, max_step=FRAME_DT)
-        pieces.append(sol)
-        state = sol.y[:, -1]
-    index = np.minimum((t / push_every).astype(int), len(pieces) - 1)
-    states = np.stack([pieces[i].sol(time) for i, time in zip(index, t, strict=True)], axis=1)
-    return _record(t, states[0], states[2], angle_noise, position_noise, rng)
+    wavering = draw_wavering(duration, push_std, rng)
+    motion = balancing_motion(length, duration, hand_noise_std, wavering)
+    return record(motion, angle_noise, position_noise, rng)

@@ -24,17 +24,19 @@ repro: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/dvc repro
 
 # The test suite, slow end-to-end tests included, then its numerics-sensitive part again as on
-# another CPU (CI runs exactly this; docs/testing.md).
+# another CPU (CI runs exactly this; docs/testing.md). Both on one pytest worker per core.
+WORKERS ?= $(shell nproc 2>/dev/null || echo 2)
+
 test: setup
-	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -n $(WORKERS)
 	$(MAKE) --no-print-directory test-other-cpu
 
 test-other-cpu: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python tests/other_cpu.py \
-		$(BIN)/python -m pytest -q -m numerics
+		$(BIN)/python -m pytest -q -n $(WORKERS) -m numerics
 
 test-fast: setup
-	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -m "not slow"
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -n $(WORKERS) -m "not slow"
 
 lint: setup
 	$(BIN)/ruff check .

@@ -36,65 +36,15 @@ stages:
     - pipeline/pause.py
     - pipeline/project.py
     - pipeline/settings.py
-    - pipeline/steps/__init__.py
-    - pipeline/steps/demonstrate.py
-    - pipeline/steps/ingest.py
-    - pipeline/steps/layout.py
-    - pipeline/steps/sequence.py
-    - pipeline/steps/summary.py
+    - pipeline/steps
     - stages/__init__.py
     - stages/bounds.py
-    - stages/evaluate/__init__.py
-    - stages/evaluate/__init__.pyi
-    - stages/evaluate/adjust.py
-    - stages/evaluate/energy.py
-    - stages/evaluate/evaluation.py
-    - stages/evaluate/search.py
-    - stages/evaluate/stall.py
-    - stages/execute/__init__.py
-    - stages/execute/__init__.pyi
-    - stages/execute/envelope.py
-    - stages/execute/estimator.py
-    - stages/execute/servos.py
-    - stages/execute/settings.py
-    - stages/execute/trial.py
-    - stages/execute/vision.py
-    - stages/execute/world.py
-    - stages/fit/__init__.py
-    - stages/fit/__init__.pyi
-    - stages/fit/balance.py
-    - stages/fit/bandwidths.py
-    - stages/fit/closed_loop.py
-    - stages/fit/hand_source.py
-    - stages/fit/lwr.py
-    - stages/fit/nonparametric.py
-    - stages/fit/parametric.py
-    - stages/fit/regression.py
-    - stages/fit/rows.py
-    - stages/fit/servo.py
-    - stages/fit/task_model.py
-    - stages/ingest/__init__.py
-    - stages/ingest/__init__.pyi
-    - stages/ingest/balancing.py
-    - stages/ingest/demonstration.py
-    - stages/ingest/demonstrator.py
-    - stages/ingest/froude.py
-    - stages/ingest/recording.py
-    - stages/ingest/smoothing.py
+    - stages/evaluate
+    - stages/execute
+    - stages/fit
+    - stages/ingest
     - stages/options.py
-    - stages/plan/__init__.py
-    - stages/plan/__init__.pyi
-    - stages/plan/hand.py
-    - stages/plan/knots.py
-    - stages/plan/predictors.py
-    - stages/plan/problem.py
-    - stages/plan/rollout.py
-    - stages/plan/settings.py
-    - stages/plan/solver.py
-    - stages/plan/support.py
-    - stages/plan/swing_up.py
-    - stages/plan/target.py
-    - stages/plan/workspace.py
+    - stages/plan
     - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
@@ -118,63 +68,15 @@ stages:
     - pipeline/pause.py
     - pipeline/project.py
     - pipeline/settings.py
-    - pipeline/steps/__init__.py
-    - pipeline/steps/ingest.py
-    - pipeline/steps/layout.py
-    - pipeline/steps/sequence.py
-    - pipeline/steps/summary.py
+    - pipeline/steps
     - stages/__init__.py
     - stages/bounds.py
-    - stages/evaluate/__init__.py
-    - stages/evaluate/__init__.pyi
-    - stages/evaluate/adjust.py
-    - stages/evaluate/energy.py
-    - stages/evaluate/evaluation.py
-    - stages/evaluate/search.py
-    - stages/evaluate/stall.py
-    - stages/execute/__init__.py
-    - stages/execute/__init__.pyi
-    - stages/execute/envelope.py
-    - stages/execute/estimator.py
-    - stages/execute/servos.py
-    - stages/execute/settings.py
-    - stages/execute/trial.py
-    - stages/execute/vision.py
-    - stages/execute/world.py
-    - stages/fit/__init__.py
-    - stages/fit/__init__.pyi
-    - stages/fit/balance.py
-    - stages/fit/bandwidths.py
-    - stages/fit/closed_loop.py
-    - stages/fit/hand_source.py
-    - stages/fit/lwr.py
-    - stages/fit/nonparametric.py
-    - stages/fit/parametric.py
-    - stages/fit/regression.py
-    - stages/fit/rows.py
-    - stages/fit/servo.py
-    - stages/fit/task_model.py
-    - stages/ingest/__init__.py
-    - stages/ingest/__init__.pyi
-    - stages/ingest/balancing.py
-    - stages/ingest/demonstration.py
-    - stages/ingest/froude.py
-    - stages/ingest/recording.py
-    - stages/ingest/smoothing.py
+    - stages/evaluate
+    - stages/execute
+    - stages/fit
+    - stages/ingest
     - stages/options.py
-    - stages/plan/__init__.py
-    - stages/plan/__init__.pyi
-    - stages/plan/hand.py
-    - stages/plan/knots.py
-    - stages/plan/predictors.py
-    - stages/plan/problem.py
-    - stages/plan/rollout.py
-    - stages/plan/settings.py
-    - stages/plan/solver.py
-    - stages/plan/support.py
-    - stages/plan/swing_up.py
-    - stages/plan/target.py
-    - stages/plan/workspace.py
+    - stages/plan
     - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
@@ -206,63 +108,15 @@ stages:
       - pipeline/pause.py
       - pipeline/project.py
       - pipeline/settings.py
-      - pipeline/steps/__init__.py
-      - pipeline/steps/fit.py
-      - pipeline/steps/layout.py
-      - pipeline/steps/sequence.py
-      - pipeline/steps/summary.py
+      - pipeline/steps
       - stages/__init__.py
       - stages/bounds.py
-      - stages/evaluate/__init__.py
-      - stages/evaluate/__init__.pyi
-      - stages/evaluate/adjust.py
-      - stages/evaluate/energy.py
-      - stages/evaluate/evaluation.py
-      - stages/evaluate/search.py
-      - stages/evaluate/stall.py
-      - stages/execute/__init__.py
-      - stages/execute/__init__.pyi
-      - stages/execute/envelope.py
-      - stages/execute/estimator.py
-      - stages/execute/servos.py
-      - stages/execute/settings.py
-      - stages/execute/trial.py
-      - stages/execute/vision.py
-      - stages/execute/world.py
-      - stages/fit/__init__.py
-      - stages/fit/__init__.pyi
-      - stages/fit/balance.py
-      - stages/fit/bandwidths.py
-      - stages/fit/closed_loop.py
-      - stages/fit/hand_source.py
-      - stages/fit/lwr.py
-      - stages/fit/nonparametric.py
-      - stages/fit/parametric.py
-      - stages/fit/regression.py
-      - stages/fit/rows.py
-      - stages/fit/servo.py
-      - stages/fit/task_model.py
-      - stages/ingest/__init__.py
-      - stages/ingest/__init__.pyi
-      - stages/ingest/balancing.py
-      - stages/ingest/demonstration.py
-      - stages/ingest/froude.py
-      - stages/ingest/recording.py
-      - stages/ingest/smoothing.py
+      - stages/evaluate
+      - stages/execute
+      - stages/fit
+      - stages/ingest
       - stages/options.py
-      - stages/plan/__init__.py
-      - stages/plan/__init__.pyi
-      - stages/plan/hand.py
-      - stages/plan/knots.py
-      - stages/plan/predictors.py
-      - stages/plan/problem.py
-      - stages/plan/rollout.py
-      - stages/plan/settings.py
-      - stages/plan/solver.py
-      - stages/plan/support.py
-      - stages/plan/swing_up.py
-      - stages/plan/target.py
-      - stages/plan/workspace.py
+      - stages/plan
       - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
@@ -293,63 +147,15 @@ stages:
       - pipeline/pause.py
       - pipeline/project.py
       - pipeline/settings.py
-      - pipeline/steps/__init__.py
-      - pipeline/steps/layout.py
-      - pipeline/steps/plan.py
-      - pipeline/steps/sequence.py
-      - pipeline/steps/summary.py
+      - pipeline/steps
       - stages/__init__.py
       - stages/bounds.py
-      - stages/evaluate/__init__.py
-      - stages/evaluate/__init__.pyi
-      - stages/evaluate/adjust.py
-      - stages/evaluate/energy.py
-      - stages/evaluate/evaluation.py
-      - stages/evaluate/search.py
-      - stages/evaluate/stall.py
-      - stages/execute/__init__.py
-      - stages/execute/__init__.pyi
-      - stages/execute/envelope.py
-      - stages/execute/estimator.py
-      - stages/execute/servos.py
-      - stages/execute/settings.py
-      - stages/execute/trial.py
-      - stages/execute/vision.py
-      - stages/execute/world.py
-      - stages/fit/__init__.py
-      - stages/fit/__init__.pyi
-      - stages/fit/balance.py
-      - stages/fit/bandwidths.py
-      - stages/fit/closed_loop.py
-      - stages/fit/hand_source.py
-      - stages/fit/lwr.py
-      - stages/fit/nonparametric.py
-      - stages/fit/parametric.py
-      - stages/fit/regression.py
-      - stages/fit/rows.py
-      - stages/fit/servo.py
-      - stages/fit/task_model.py
-      - stages/ingest/__init__.py
-      - stages/ingest/__init__.pyi
-      - stages/ingest/balancing.py
-      - stages/ingest/demonstration.py
-      - stages/ingest/froude.py
-      - stages/ingest/recording.py
-      - stages/ingest/smoothing.py
+      - stages/evaluate
+      - stages/execute
+      - stages/fit
+      - stages/ingest
       - stages/options.py
-      - stages/plan/__init__.py
-      - stages/plan/__init__.pyi
-      - stages/plan/hand.py
-      - stages/plan/knots.py
-      - stages/plan/predictors.py
-      - stages/plan/problem.py
-      - stages/plan/rollout.py
-      - stages/plan/settings.py
-      - stages/plan/solver.py
-      - stages/plan/support.py
-      - stages/plan/swing_up.py
-      - stages/plan/target.py
-      - stages/plan/workspace.py
+      - stages/plan
       - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
@@ -377,63 +183,15 @@ stages:
       - pipeline/pause.py
       - pipeline/project.py
       - pipeline/settings.py
-      - pipeline/steps/__init__.py
-      - pipeline/steps/execute.py
-      - pipeline/steps/layout.py
-      - pipeline/steps/sequence.py
-      - pipeline/steps/summary.py
+      - pipeline/steps
       - stages/__init__.py
       - stages/bounds.py
-      - stages/evaluate/__init__.py
-      - stages/evaluate/__init__.pyi
-      - stages/evaluate/adjust.py
-      - stages/evaluate/energy.py
-      - stages/evaluate/evaluation.py
-      - stages/evaluate/search.py
-      - stages/evaluate/stall.py
-      - stages/execute/__init__.py
-      - stages/execute/__init__.pyi
-      - stages/execute/envelope.py
-      - stages/execute/estimator.py
-      - stages/execute/servos.py
-      - stages/execute/settings.py
-      - stages/execute/trial.py
-      - stages/execute/vision.py
-      - stages/execute/world.py
-      - stages/fit/__init__.py
-      - stages/fit/__init__.pyi
-      - stages/fit/balance.py
-      - stages/fit/bandwidths.py
-      - stages/fit/closed_loop.py
-      - stages/fit/hand_source.py
-      - stages/fit/lwr.py
-      - stages/fit/nonparametric.py
-      - stages/fit/parametric.py
-      - stages/fit/regression.py
-      - stages/fit/rows.py
-      - stages/fit/servo.py
-      - stages/fit/task_model.py
-      - stages/ingest/__init__.py
-      - stages/ingest/__init__.pyi
-      - stages/ingest/balancing.py
-      - stages/ingest/demonstration.py
-      - stages/ingest/froude.py
-      - stages/ingest/recording.py
-      - stages/ingest/smoothing.py
+      - stages/evaluate
+      - stages/execute
+      - stages/fit
+      - stages/ingest
       - stages/options.py
-      - stages/plan/__init__.py
-      - stages/plan/__init__.pyi
-      - stages/plan/hand.py
-      - stages/plan/knots.py
-      - stages/plan/predictors.py
-      - stages/plan/problem.py
-      - stages/plan/rollout.py
-      - stages/plan/settings.py
-      - stages/plan/solver.py
-      - stages/plan/support.py
-      - stages/plan/swing_up.py
-      - stages/plan/target.py
-      - stages/plan/workspace.py
+      - stages/plan
       - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
@@ -461,65 +219,15 @@ stages:
       - pipeline/pause.py
       - pipeline/project.py
       - pipeline/settings.py
-      - pipeline/steps/__init__.py
-      - pipeline/steps/evaluate.py
-      - pipeline/steps/layout.py
-      - pipeline/steps/plan.py
-      - pipeline/steps/sequence.py
-      - pipeline/steps/summary.py
+      - pipeline/steps
       - stages/__init__.py
       - stages/bounds.py
-      - stages/evaluate/__init__.py
-      - stages/evaluate/__init__.pyi
-      - stages/evaluate/adjust.py
-      - stages/evaluate/choice.py
-      - stages/evaluate/energy.py
-      - stages/evaluate/evaluation.py
-      - stages/evaluate/search.py
-      - stages/evaluate/stall.py
-      - stages/execute/__init__.py
-      - stages/execute/__init__.pyi
-      - stages/execute/envelope.py
-      - stages/execute/estimator.py
-      - stages/execute/servos.py
-      - stages/execute/settings.py
-      - stages/execute/trial.py
-      - stages/execute/vision.py
-      - stages/execute/world.py
-      - stages/fit/__init__.py
-      - stages/fit/__init__.pyi
-      - stages/fit/balance.py
-      - stages/fit/bandwidths.py
-      - stages/fit/closed_loop.py
-      - stages/fit/hand_source.py
-      - stages/fit/lwr.py
-      - stages/fit/nonparametric.py
-      - stages/fit/parametric.py
-      - stages/fit/regression.py
-      - stages/fit/rows.py
-      - stages/fit/servo.py
-      - stages/fit/task_model.py
-      - stages/ingest/__init__.py
-      - stages/ingest/__init__.pyi
-      - stages/ingest/balancing.py
-      - stages/ingest/demonstration.py
-      - stages/ingest/froude.py
-      - stages/ingest/recording.py
-      - stages/ingest/smoothing.py
+      - stages/evaluate
+      - stages/execute
+      - stages/fit
+      - stages/ingest
       - stages/options.py
-      - stages/plan/__init__.py
-      - stages/plan/__init__.pyi
-      - stages/plan/hand.py
-      - stages/plan/knots.py
-      - stages/plan/predictors.py
-      - stages/plan/problem.py
-      - stages/plan/rollout.py
-      - stages/plan/settings.py
-      - stages/plan/solver.py
-      - stages/plan/support.py
-      - stages/plan/swing_up.py
-      - stages/plan/target.py
-      - stages/plan/workspace.py
+      - stages/plan
       - stages/robot.py
       - stages/task.py
       - stages/vocabulary.py
@@ -554,23 +262,9 @@ stages:
     - pipeline/job.py
     - pipeline/pause.py
     - pipeline/project.py
-    - pipeline/report/__init__.py
-    - pipeline/report/claims.py
-    - pipeline/report/configurations.py
-    - pipeline/report/document.py
-    - pipeline/report/figures.py
-    - pipeline/report/jobs.py
-    - pipeline/report/markdown.py
-    - pipeline/report/tables.py
-    - pipeline/steps/__init__.py
-    - pipeline/steps/layout.py
-    - pipeline/steps/sequence.py
-    - pipeline/steps/summary.py
-    - pipeline/tracking/__init__.py
-    - pipeline/tracking/params.py
-    - pipeline/tracking/recording.py
-    - pipeline/tracking/runs.py
-    - pipeline/tracking/store.py
+    - pipeline/report
+    - pipeline/steps
+    - pipeline/tracking
     - stages/__init__.py
     - stages/bounds.py
     - stages/options.py

@@ -80,9 +80,21 @@ def code_deps(*modules: str) -> list[str]:
         todo.extend(imported_modules(path))
         stub = path.with_suffix(".pyi")
         if path.name == "__init__.py" and stub.is_file():
-            files.add(stub)
             todo.extend(stub_modules(name, stub))
-    return sorted(p.relative_to(PROJECT_ROOT).as_posix() for p in files)
+    return sorted({folder_of(p).relative_to(PROJECT_ROOT).as_posix() for p in files})
+
+
+def folder_of(path: Path) -> Path:
+    """A module of a subpackage (stages/plan/, pipeline/steps/) as its folder, else itself.
+
+    A stage depends on a subpackage as one folder: one entry in dvc.lock instead of one per
+    module, and DVC reads and rewrites dvc.lock around every stage it runs, in time that grows
+    with the file (a lazy package's stub, __init__.pyi, is in its folder too).
+    """
+    folder = path.parent
+    if folder.parent.name in PACKAGES and folder.parent.parent == PROJECT_ROOT:
+        return folder
+    return path
 
 
 def data_path(path: str) -> str:

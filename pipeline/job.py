@@ -23,22 +23,28 @@ from pipeline.config import Config
 from pipeline.errors import interruptible
 from pipeline.steps.sequence import run_trials
 from pipeline.tracking.store import check_server
-from pipeline.tracking.worker import Skipped, TrackingWorker, tracking_uri
+from pipeline.tracking.worker import InProcessTracking, Skipped, TrackingWorker, tracking_uri
+
+Tracking = TrackingWorker | InProcessTracking
 
 
 @contextlib.contextmanager
-def tracking_worker(config: Config) -> Iterator[TrackingWorker | None]:
-    """The config's tracking worker, started now and stopped at the end (None: not tracked)."""
+def tracking_worker(config: Config, overlap: bool = True) -> Iterator[Tracking | None]:
+    """The config's tracking (None: not tracked): with `overlap` a worker process, started now
+    and stopped at the end, else in this process (a sweep's jobs: see InProcessTracking)."""
     if not config.tracking.enabled:
         yield None
         return
     check_server(tracking_uri(config.tracking)[0])
+    if not overlap:
+        yield InProcessTracking(config)
+        return
     with TrackingWorker(config) as worker:
         yield worker
 
 
 def report(config: Config, job: Path, n_trials: int, job_dir: Path | None = None,
-           worker: TrackingWorker | None = None) -> None:
+           worker: Tracking | None = None) -> None:
     """Figures, DVC plot data, and with a tracking worker the Rerun recordings and MLflow runs
     of a finished job (in `job`, ending up at `job_dir`).
 
@@ -52,13 +58,15 @@ def report(config: Config, job: Path, n_trials: int, job_dir: Path | None = None
         worker.log(job, ran, job_dir or job)
 
 
-def run_job(config: Config, job_dir: Path) -> dict | None:
+def run_job(config: Config, job_dir: Path, overlap_tracking: bool = True) -> dict | None:
     """Run the whole learning experiment of one config into `job_dir`; return the summary.
 
-    Returns None, after printing one line, when the config already finished.
+    Returns None, after printing one line, when the config already finished. With
+    `overlap_tracking` MLflow is imported and the store opened by a worker process while the
+    trials run (one job in its own process), else in this process (a sweep's job).
     """
     job_dir = Path(job_dir)
-    with interruptible(), tracking_worker(config) as worker:
+    with interruptible(), tracking_worker(config, overlap_tracking) as worker:
         try:
             # Hydra's own files (.hydra/, run.log) are already in job_dir: merge, do not replace.
             with io.replaced_folder(job_dir, whole=False) as staging:

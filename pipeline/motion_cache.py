@@ -5,7 +5,9 @@ integrate 15 pieces of ODE: seconds of work for motions that are functions of th
 alone. Each is computed once per distinct arguments and code: the key hashes the arguments,
 the source of the demonstrator's modules and the numerical libraries' versions. The seed's
 measurement noise is added after, so a job's files are the same bytes with or without the
-cache. Entries are written to a temporary file and renamed, so parallel jobs never read half
+cache. The key also names the CPU and the numerics it was computed with (numpy's SIMD group,
+OpenBLAS's kernel), which move the last bits: a run as on another CPU computes its own entries.
+Entries are written to a temporary file and renamed, so parallel jobs never read half
 of one; an unreadable entry is computed again.
 """
 
@@ -13,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from collections.abc import Callable
 from importlib.metadata import version
 from pathlib import Path
@@ -20,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
+from pipeline.machine import cpu_model, simd_group
 from pipeline.project import PROJECT_ROOT
 from stages.ingest.demonstrator import Recording
 from stages.vocabulary import InputError
@@ -33,6 +37,8 @@ LIBRARIES = ("numpy", "scipy", "control")
 def motion_key(kind: str, **inputs: object) -> str:
     """The cache key of a motion of `kind` computed from `inputs` (scalars, tuples, arrays)."""
     digest = hashlib.sha256(kind.encode() + b"\0")
+    numerics = (cpu_model(), simd_group(), os.environ.get("OPENBLAS_CORETYPE", ""))
+    digest.update(json.dumps(numerics).encode() + b"\0")
     for library in LIBRARIES:
         digest.update(f"{library}={version(library)}\0".encode())
     for source in SOURCES:
@@ -48,9 +54,11 @@ def motion_key(kind: str, **inputs: object) -> str:
     return digest.hexdigest()
 
 
-def cached_motion(key: str, compute: Callable[[], Recording], cache: Path = CACHE) -> Recording:
-    """The motion stored under `key`, or `compute()`'s, stored there for the next job."""
-    path = Path(cache) / f"{key}.npz"
+def cached_motion(key: str, compute: Callable[[], Recording],
+                  cache: Path | None = None) -> Recording:
+    """The motion stored under `key` (in `cache`, default `CACHE`), or `compute()`'s, stored
+    there for the next job."""
+    path = Path(cache or CACHE) / f"{key}.npz"
     if path.is_file():
         try:
             arrays = io.read_npz(path)

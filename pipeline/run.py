@@ -15,6 +15,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from pipeline.config import compose, validate
@@ -54,10 +55,13 @@ def main(cfg: DictConfig) -> float:
     A job refused (bad input, unreachable server), interrupted or skipped as already finished
     leaves no job folder.
     """
-    job_dir = Path(HydraConfig.get().runtime.output_dir)
+    hydra = HydraConfig.get()
+    job_dir = Path(hydra.runtime.output_dir)
     try:
         config = validate(cfg)
-        summary = run_job(config, job_dir)
+        # A single job overlaps MLflow's import with its trials; a sweep's worker process
+        # imports it once for all its jobs.
+        summary = run_job(config, job_dir, overlap_tracking=hydra.mode != RunMode.MULTIRUN)
     except InputError:
         _discard_if_empty(job_dir)
         raise

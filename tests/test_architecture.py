@@ -148,12 +148,16 @@ def _stages() -> list[tuple[str, dict]]:
 
 @pytest.mark.parametrize(("name", "stage"), _stages(), ids=[n for n, _ in _stages()])
 def test_a_stage_lists_every_module_its_entry_point_imports(name, stage):
-    """What the stage's process really imports (its entry, then its step's module, as
-    `Step.run` does), each a file in the stage's deps: a new import cannot slip past DVC."""
+    """What the stage's process may import (its entry, then its step's module, as `Step.run`
+    does; lazy packages loaded whole, EAGER_IMPORT), each a file in the stage's deps or in a
+    folder among them: a new import cannot slip past DVC."""
     words = stage["cmd"].split()
     entry = words[words.index("-m") + 1]
     step = words[words.index("-m") + 2] if len(words) > words.index("-m") + 2 else ""
     done = subprocess.run([sys.executable, "-c", IMPORTED, entry, step], cwd=PROJECT_ROOT,
-                          capture_output=True, text=True, timeout=300, check=True)
-    missing = sorted(set(json.loads(done.stdout)) - set(stage["deps"]))
+                          capture_output=True, text=True, timeout=300, check=True,
+                          env={**os.environ, "EAGER_IMPORT": "1"})
+    folders = tuple(f"{dep}/" for dep in stage["deps"] if (PROJECT_ROOT / dep).is_dir())
+    missing = sorted(f for f in set(json.loads(done.stdout)) - set(stage["deps"])
+                     if not f.startswith(folders))
     assert not missing, f"{name}: deps miss {missing}"

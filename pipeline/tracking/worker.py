@@ -164,6 +164,29 @@ class TrackingWorker:
         self.stop()
 
 
+class InProcessTracking:
+    """The worker's part done in the job's own process: for a sweep's jobs, whose process
+    imports MLflow once for all the jobs it runs (a worker per job would import it each time).
+    The store is checked, and a finished config skipped, before any trial."""
+
+    def __init__(self, config: Config) -> None:
+        """Check or create the store now; remember the skip line, if any."""
+        self.tracking = config.tracking
+        self.skip = store_verdict(config.tracking, config.digest(), config.job_name())
+        self.ready()
+
+    def ready(self) -> None:
+        """Raise Skipped if this config already finished."""
+        if self.skip:
+            raise Skipped(self.skip)
+
+    poll = ready
+
+    def log(self, job: Path, ran: list[int], job_dir: Path) -> None:
+        """Record and log the finished job in `job`."""
+        log_finished_job(self.tracking, job, ran, job_dir)
+
+
 def _readable(pipe: IO[str] | None) -> bool:
     """Whether a line (or the end) is waiting on the pipe, without blocking."""
     if pipe is None:
@@ -195,6 +218,9 @@ def serve(pipe: IO[str]) -> int:
     _reply(pipe, {"status": SKIP, "line": skip} if skip else {"status": READY})
     if skip:
         return 0
+    # While the job still works: what the logging imports (Rerun, most of a second).
+    import rerun  # noqa: F401
+
     line = sys.stdin.readline()
     if not line:  # the job ended without logging (it failed or was stopped)
         return 0

@@ -32,6 +32,7 @@ stages:
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
+    - pipeline/machine.py
     - pipeline/motion_cache.py
     - pipeline/pause.py
     - pipeline/project.py

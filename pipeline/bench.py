@@ -8,7 +8,8 @@ method and its yardstick alternately (so both see the same load). Writes
 `pip install -e '.[bench]'`.
 
     python -m pipeline.bench            # the full benchmark (minutes)
-    python -m pipeline.bench --quick    # fewer repeats, smaller growth runs, a short sweep
+    python -m pipeline.bench --readme   # the same, its table written into README.md
+    python -m pipeline.bench --quick    # fewer repeats, smaller growth runs, no sweep or DVC
 
 The plan problems are real ones: trial 1 (imitation) runs through the pipeline's own steps,
 and the bench times the planning of trial 2 on the model fitted to it. IPOPT solves the
@@ -418,11 +419,12 @@ def bench_jobs(work: Path, repeats: int, quick: bool) -> dict:
     kinds = {"off": ["tracking=off"], "on": store}
     walls: dict[str, list[float]] = {"off": [], "on": []}
     peaks, compute = [], []
-    for i in range(1 + repeats):  # the first round creates the store and the demonstrator's cache
+    warmup = 0 if quick else 1  # a round that creates the store and the demonstrator's cache
+    for i in range(warmup + repeats):
         for kind, overrides in kinds.items():
             folder = work / f"job-{kind}" / str(i)
             wall, _, peak = _run([*app, f"hydra.run.dir={folder}", *overrides], env)
-            if i == 0:
+            if i < warmup:
                 continue
             walls[kind].append(wall)
             peaks.append(peak)
@@ -571,6 +573,24 @@ def table(results: dict) -> str:
     return "\n".join(lines)
 
 
+README_BEGIN, README_END = "<!-- bench:begin -->", "<!-- bench:end -->"
+
+
+def readme_section(results: dict) -> str:
+    """The README's speed table: the run's commit, date and machine, then `table`."""
+    quick = " (--quick)" if results.get("quick") else ""
+    return (f"`python -m pipeline.bench`{quick} at commit `{results['commit']}`, "
+            f"{results['date']}, on {results['machine']}, bare `mj_step` "
+            f"{results['mj_step_steps_per_s']:,.0f} steps/s:\n\n{table(results)}")
+
+
+def update_readme(readme: Path, section: str) -> None:
+    """Replace what stands between the README's bench markers with `section`."""
+    text = readme.read_text()
+    begin, end = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
+    io.write_text(readme, f"{text[:begin]}\n{section}\n{text[end:]}")
+
+
 def run_facts() -> dict:
     """Date, machine and commit of a benchmark run."""
     facts = machine()
@@ -585,6 +605,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true",
                         help="fewer repeats, smaller growth runs, a sweep of 1-trial jobs")
     parser.add_argument("--output", type=Path, default=PROJECT_ROOT / "outputs" / "bench.json")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the table into README.md (between its bench markers)")
     args = parser.parse_args(argv)
     try:
         import casadi  # noqa: F401 (checked before anything runs)
@@ -616,6 +638,9 @@ def main(argv: list[str] | None = None) -> int:
           f"{' (quick)' if args.quick else ''}")
     print(table(results))
     print(f"-> {args.output}")
+    if args.readme:
+        update_readme(PROJECT_ROOT / "README.md", readme_section(results))
+        print(f"-> {PROJECT_ROOT / 'README.md'}")
     return 0
 
 

@@ -66,12 +66,16 @@ def run_job(config: Config, job_dir: Path, overlap_tracking: bool = True) -> dic
     trials run (one job in its own process), else in this process (a sweep's job).
     """
     job_dir = Path(job_dir)
-    with interruptible(), tracking_worker(config, overlap_tracking) as worker:
+    with interruptible():
         try:
-            # Hydra's own files (.hydra/, run.log) are already in job_dir: merge, do not replace.
-            with io.replaced_folder(job_dir, whole=False) as staging:
-                summary = run_trials(config, staging, worker.poll if worker else None)
-                report(config, staging, config.trials.max, job_dir, worker)
+            with tracking_worker(config, overlap_tracking) as worker:
+                poll = worker.poll if worker else None
+                if poll:
+                    poll()  # a verdict known already (in this process) skips before any step
+                # Hydra's own files (.hydra/, run.log) are in job_dir: merge, do not replace.
+                with io.replaced_folder(job_dir, whole=False) as staging:
+                    summary = run_trials(config, staging, poll)
+                    report(config, staging, config.trials.max, job_dir, worker)
         except Skipped as skip:
             print(skip.line)
             return None

@@ -173,7 +173,6 @@ class InProcessTracking:
         """Check or create the store now; remember the skip line, if any."""
         self.tracking = config.tracking
         self.skip = store_verdict(config.tracking, config.digest(), config.job_name())
-        self.ready()
 
     def ready(self) -> None:
         """Raise Skipped if this config already finished."""

@@ -11,8 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
-
 from stages.task import capture_depth
 from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 
@@ -52,6 +50,15 @@ def human_balance_gain(length: float) -> np.ndarray:
     b = np.array([[0.0], [1.0 / length], [0.0], [1.0]])
     gain, _, _ = control.lqr(a, b, HUMAN_BALANCE_Q, HUMAN_BALANCE_R)
     return np.asarray(gain).ravel()
+
+
+def solve_ivp(*args, **kwargs):
+    """scipy's `solve_ivp`, imported on first use: most jobs take the demonstrator's motions
+    from a cache (`pipeline.motion_cache`) and never integrate, and scipy.integrate takes
+    half a second to import."""
+    from scipy.integrate import solve_ivp as integrate
+
+    return integrate(*args, **kwargs)
 
 
 def _simulate(fun, state0, t_end: float, max_step: float = 1e-3):

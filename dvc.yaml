@@ -38,17 +38,7 @@ stages:
     - pipeline/project.py
     - pipeline/settings.py
     - pipeline/steps
-    - stages/__init__.py
-    - stages/bounds.py
-    - stages/evaluate
-    - stages/execute
-    - stages/fit
-    - stages/ingest
-    - stages/options.py
-    - stages/plan
-    - stages/robot.py
-    - stages/task.py
-    - stages/vocabulary.py
+    - stages
     params:
     - seed
     - capture
@@ -70,17 +60,7 @@ stages:
     - pipeline/project.py
     - pipeline/settings.py
     - pipeline/steps
-    - stages/__init__.py
-    - stages/bounds.py
-    - stages/evaluate
-    - stages/execute
-    - stages/fit
-    - stages/ingest
-    - stages/options.py
-    - stages/plan
-    - stages/robot.py
-    - stages/task.py
-    - stages/vocabulary.py
+    - stages
     - outputs/demo
     params:
     - capture.angle_rad
@@ -110,17 +90,7 @@ stages:
       - pipeline/project.py
       - pipeline/settings.py
       - pipeline/steps
-      - stages/__init__.py
-      - stages/bounds.py
-      - stages/evaluate
-      - stages/execute
-      - stages/fit
-      - stages/ingest
-      - stages/options.py
-      - stages/plan
-      - stages/robot.py
-      - stages/task.py
-      - stages/vocabulary.py
+      - stages
       - outputs/ingest/balancing.npz
       - outputs/trials/${item.prev}/database.npz
       - outputs/trials/${item.prev}/learner.json
@@ -149,17 +119,7 @@ stages:
       - pipeline/project.py
       - pipeline/settings.py
       - pipeline/steps
-      - stages/__init__.py
-      - stages/bounds.py
-      - stages/evaluate
-      - stages/execute
-      - stages/fit
-      - stages/ingest
-      - stages/options.py
-      - stages/plan
-      - stages/robot.py
-      - stages/task.py
-      - stages/vocabulary.py
+      - stages
       - outputs/ingest/demonstration.npz
       - outputs/trials/${item.prev}/learner.json
       - outputs/trials/${item.prev}/database.npz
@@ -185,17 +145,7 @@ stages:
       - pipeline/project.py
       - pipeline/settings.py
       - pipeline/steps
-      - stages/__init__.py
-      - stages/bounds.py
-      - stages/evaluate
-      - stages/execute
-      - stages/fit
-      - stages/ingest
-      - stages/options.py
-      - stages/plan
-      - stages/robot.py
-      - stages/task.py
-      - stages/vocabulary.py
+      - stages
       - outputs/trials/${item.prev}/learner.json
       - outputs/trials/${key}/plan.npz
       - outputs/trials/${key}/model.json
@@ -221,17 +171,7 @@ stages:
       - pipeline/project.py
       - pipeline/settings.py
       - pipeline/steps
-      - stages/__init__.py
-      - stages/bounds.py
-      - stages/evaluate
-      - stages/execute
-      - stages/fit
-      - stages/ingest
-      - stages/options.py
-      - stages/plan
-      - stages/robot.py
-      - stages/task.py
-      - stages/vocabulary.py
+      - stages
       - outputs/ingest/demonstration.npz
       - outputs/trials/${item.prev}/learner.json
       - outputs/trials/${item.prev}/database.npz

@@ -81,7 +81,12 @@ def code_deps(*modules: str) -> list[str]:
         stub = path.with_suffix(".pyi")
         if path.name == "__init__.py" and stub.is_file():
             todo.extend(stub_modules(name, stub))
-    return sorted({folder_of(p).relative_to(PROJECT_ROOT).as_posix() for p in files})
+    deps = {folder_of(p) for p in files}
+    for package in PACKAGES:  # a package all of whose parts are deps is one folder entry
+        parts = {folder_of(p) for p in (PROJECT_ROOT / package).rglob("*.py")}
+        if parts <= deps:
+            deps = {d for d in deps if d not in parts} | {PROJECT_ROOT / package}
+    return sorted(d.relative_to(PROJECT_ROOT).as_posix() for d in deps)
 
 
 def folder_of(path: Path) -> Path:

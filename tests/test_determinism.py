@@ -12,7 +12,6 @@ Everything in summary.json is compared except `runs.NOT_COMPARED` (the tracking 
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -21,9 +20,9 @@ from pathlib import Path
 import pytest
 from runs import Run, numbers, processes, read_summary, sweep_summaries
 
+from pipeline.bench import copy_project
 from pipeline.config import compose
 from pipeline.dvc_stages import write_params
-from pipeline.project import PROJECT_ROOT
 
 SEED = 1  # succeeds on trial 2: imitation, then a plan on the learned model; cheap under DVC
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -36,26 +35,11 @@ def threads(n: int) -> dict[str, str]:
     return {name: str(n) for name in THREAD_VARIABLES}
 
 
-def project_copy(target: Path) -> Path:
-    """The project as a fresh clone has it (working-tree contents of its files), git-initialised."""
-    listed = subprocess.run(
-        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-        cwd=PROJECT_ROOT, capture_output=True, check=True,
-    ).stdout.decode().split("\0")
-    for name in listed:
-        source = PROJECT_ROOT / name
-        if name and source.is_file():
-            (target / name).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(source, target / name)
-    subprocess.run(["git", "init", "-q"], cwd=target, check=True)
-    return target
-
-
 @pytest.fixture(scope="module")
 def started(tmp_path_factory) -> Iterator[tuple[Path, dict[str, Run]]]:
     """The CLI serial, CLI parallel and DVC runs, started together; killed if left running."""
     root = tmp_path_factory.mktemp("determinism")
-    copy = project_copy(root / "project")
+    copy = copy_project(root / "project")  # the bench's: the files, the motion cache
     write_params(copy / "params.yaml", [f"seed={SEED}"])  # what `dvc exp run -S` writes
     bin_dir = str(Path(sys.executable).parent)
     dvc_env = {"PATH": bin_dir + os.pathsep + os.environ["PATH"], "DVC_NO_ANALYTICS": "1"}

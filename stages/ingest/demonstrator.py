@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from stages.task import capture_depth
 from stages.vocabulary import FRAME_DT, GRAVITY, InputError
 

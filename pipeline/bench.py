@@ -44,6 +44,7 @@ from threadpoolctl import threadpool_limits
 from pipeline import io
 from pipeline import settings as stage_settings
 from pipeline.config import Config, compose
+from pipeline.dvc_stages import STAGES as DVC_STAGES
 from pipeline.dvc_stages import UNROLLED_TRIALS
 from pipeline.machine import describe, machine
 from pipeline.motion_cache import CACHE as MOTION_CACHE
@@ -51,7 +52,7 @@ from pipeline.project import PROJECT_ROOT, project_commit
 from pipeline.steps.fit import fit
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
 from pipeline.steps.plan import planning_inputs
-from pipeline.steps.sequence import DEMONSTRATE, INGEST, STEPS, TIMINGS, TRIAL_STEPS
+from pipeline.steps.sequence import DEMONSTRATE, INGEST, TIMINGS, TRIAL_STEPS
 from stages.execute import execute
 from stages.execute.world import build_world
 from stages.fit import LWR_PERIODIC
@@ -485,7 +486,7 @@ def bench_dvc(work: Path) -> dict:
     state); the pair measured alternately."""
     env = user_env()
     dvc = str(Path(sys.executable).parent / "dvc")
-    stages = len(STEPS) - len(TRIAL_STEPS) + UNROLLED_TRIALS * len(TRIAL_STEPS) + 1  # + report
+    stages = len(DVC_STAGES) - 1 + UNROLLED_TRIALS + 1  # a stage per trial, and the report
     repos = {"repro": copy_project(work / "dvc-project"),
              "floor": noop_pipeline(work / "dvc-floor", stages)}
     for repo in repos.values():
@@ -497,8 +498,9 @@ def bench_dvc(work: Path) -> dict:
 
 def entry_points() -> dict[str, str]:
     """What each DVC stage's process imports before its work (`python -m pipeline.dvc_stages
-    STEP` loads its step's module), and the app's `python -m pipeline.run`."""
-    steps = {name: f"import pipeline.dvc_stages, {step.module}" for name, step in STEPS.items()}
+    STAGE` loads its steps' modules), and the app's `python -m pipeline.run`."""
+    steps = {name: "import pipeline.dvc_stages, " + ", ".join(step.module for step in steps)
+             for name, steps in DVC_STAGES.items()}
     return {**steps, "report": "import pipeline.dvc_report", "run": "import pipeline.run"}
 
 

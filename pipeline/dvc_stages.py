@@ -2,9 +2,11 @@
 
 Each stage of `dvc.yaml` is one process reading the composed config from `params.yaml` (which
 `dvc exp run -S ...` rewrites through DVC's Hydra composition) and working in `outputs/`. The
-stages and their order are `pipeline.steps.sequence`'s; a stage imports its own step's module
-only, which is what its `deps` in dvc.yaml list (`pipeline.dvcfile`); the `report` stage is
-`python -m pipeline.dvc_report`.
+steps and their order are `pipeline.steps.sequence`'s: `demonstrate`, `ingest`, then a stage
+per trial, `trial K`, running that trial's fit, plan, execute and evaluate in one process (DVC
+reads and rewrites dvc.lock around every stage, so a stage per step and trial cost more than
+the steps). A stage imports its own steps' modules only, which is what its `deps` in dvc.yaml
+list (`pipeline.dvcfile`); the `report` stage is `python -m pipeline.dvc_report`.
 """
 
 from __future__ import annotations
@@ -17,10 +19,12 @@ import yaml
 from pipeline import io
 from pipeline.config import Config, compose, load_params
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
-from pipeline.steps.sequence import STEPS, TRIAL_STEPS, run_trial_step
+from pipeline.steps.sequence import DEMONSTRATE, INGEST, TRIAL_STEPS, run_trial
 from stages.vocabulary import InputError
 
 UNROLLED_TRIALS = 8  # trial stages in dvc.yaml; trials.max may not exceed it
+TRIAL = "trial"  # the stage of one trial's steps
+STAGES = {DEMONSTRATE.name: (DEMONSTRATE,), INGEST.name: (INGEST,), TRIAL: TRIAL_STEPS}
 OUTPUTS = Path("outputs")
 PARAMS = Path("params.yaml")
 
@@ -41,20 +45,19 @@ def stage_config() -> Config:
 @interruptible()
 def main(argv: list[str] | None = None) -> None:
     """Run one DVC stage; SIGINT/SIGTERM stop it with one line, its MLflow runs KILLED."""
-    trial_names = [step.name for step in TRIAL_STEPS]
     parser = argparse.ArgumentParser(prog="python -m pipeline.dvc_stages")
-    parser.add_argument("stage", choices=("params", *STEPS))
+    parser.add_argument("stage", choices=("params", *STAGES))
     parser.add_argument("trial", nargs="?", type=int)
     args = parser.parse_args(argv)
     if args.stage == "params":
         return write_params(PARAMS)
-    step = STEPS[args.stage]
-    if args.stage not in trial_names:
-        step.run(stage_config(), OUTPUTS)
+    if args.stage != TRIAL:
+        STAGES[args.stage][0].run(stage_config(), OUTPUTS)
         return None
     if args.trial is None or not 1 <= args.trial <= UNROLLED_TRIALS:
         parser.error(f"{args.stage} needs a trial number 1..{UNROLLED_TRIALS}")
-    run_trial_step(stage_config(), OUTPUTS, step, args.trial)
+    run_trial(stage_config(), OUTPUTS, args.trial)
+    return None
 
 
 def composed_params(overrides: list[str] | None = None) -> dict:

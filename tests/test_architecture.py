@@ -125,11 +125,12 @@ def test_dvc_yaml_is_the_one_the_step_sequence_writes():
 IMPORTED = """
 import importlib, json, sys
 from pathlib import Path
-entry, step = sys.argv[1], sys.argv[2]
+entry, stage = sys.argv[1], sys.argv[2]
 importlib.import_module(entry)
-if step:
-    from pipeline.steps.sequence import STEPS
-    importlib.import_module(STEPS[step].module)
+if stage:
+    from pipeline.dvc_stages import STAGES
+    for step in STAGES[stage]:
+        importlib.import_module(step.module)
 root = Path.cwd().resolve()
 files = set()
 for module in list(sys.modules.values()):
@@ -148,7 +149,7 @@ def _stages() -> list[tuple[str, dict]]:
 
 @pytest.mark.parametrize(("name", "stage"), _stages(), ids=[n for n, _ in _stages()])
 def test_a_stage_lists_every_module_its_entry_point_imports(name, stage):
-    """What the stage's process may import (its entry, then its step's module, as `Step.run`
+    """What the stage's process may import (its entry, then its steps' modules, as `Step.run`
     does; lazy packages loaded whole, EAGER_IMPORT), each a file in the stage's deps or in a
     folder among them: a new import cannot slip past DVC."""
     words = stage["cmd"].split()

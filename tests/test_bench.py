@@ -63,3 +63,15 @@ def test_a_stage_entry_point_imports_only_the_libraries_its_stage_uses(name):
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             check=True, cwd=bench.PROJECT_ROOT).stdout.split()
     assert set(loaded) & HEAVY == ALLOWED.get(name, set())
+
+
+def test_the_readme_table_is_written_between_its_markers(tmp_path):
+    """`--readme` replaces what stands between the markers and nothing else; the README has
+    them once each."""
+    text = (bench.PROJECT_ROOT / "README.md").read_text()
+    assert text.count(bench.README_BEGIN) == text.count(bench.README_END) == 1
+    readme = tmp_path / "README.md"
+    readme.write_text(f"top\n{bench.README_BEGIN}\nold\n{bench.README_END}\nbottom\n")
+    bench.update_readme(readme, "new table")
+    assert readme.read_text() == (f"top\n{bench.README_BEGIN}\nnew table\n{bench.README_END}\n"
+                                  "bottom\n")

@@ -118,6 +118,12 @@ def run_trial_step(config: Config, job: Path, step: Step, k: int) -> None:
             io.write_json(out, {"skipped": True})
 
 
+def run_trial(config: Config, job: Path, k: int) -> None:
+    """Trial k's steps in order (`run_trial_step` each): DVC's stage of one trial."""
+    for step in TRIAL_STEPS:
+        run_trial_step(config, job, step, k)
+
+
 def run_trials(config: Config, job: Path, between: Callable[[], None] | None = None) -> dict:
     """The whole job in-process: the demonstration, then trials until success or trials.max.
 

@@ -23,7 +23,7 @@ def main() -> None:
     with tracking_worker(config) as worker:  # MLflow's import overlaps the figures
         summarize(config, OUTPUTS, UNROLLED_TRIALS)
         try:
-            report(config, OUTPUTS, UNROLLED_TRIALS, worker=worker)
+            report(OUTPUTS, worker=worker)
         except Skipped as skip:  # a second `dvc repro` of a logged config: no new runs
             print(skip.line)
     write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)",

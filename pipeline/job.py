@@ -43,8 +43,7 @@ def tracking_worker(config: Config, overlap: bool = True) -> Iterator[Tracking |
         yield worker
 
 
-def report(config: Config, job: Path, n_trials: int, job_dir: Path | None = None,
-           worker: Tracking | None = None) -> None:
+def report(job: Path, job_dir: Path | None = None, worker: Tracking | None = None) -> None:
     """Figures, DVC plot data, and with a tracking worker the Rerun recordings and MLflow runs
     of a finished job (in `job`, ending up at `job_dir`).
 
@@ -75,7 +74,7 @@ def run_job(config: Config, job_dir: Path, overlap_tracking: bool = True) -> dic
                 # Hydra's own files (.hydra/, run.log) are in job_dir: merge, do not replace.
                 with io.replaced_folder(job_dir, whole=False) as staging:
                     summary = run_trials(config, staging, poll)
-                    report(config, staging, config.trials.max, job_dir, worker)
+                    report(staging, job_dir, worker)
         except Skipped as skip:
             print(skip.line)
             return None

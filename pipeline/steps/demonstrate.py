@@ -55,12 +55,9 @@ def copy_user_file(config: Config, source: str, target: Path,
 def designed_swing_up(config: Config) -> Recording:
     """The synthetic demonstrator's swing-up without noise, from the cache when it has it."""
     human = config.demo.demonstrator
-    args = (human.pumps, human.length_m, human.hand_range_m, list(settings.capture(config)),
+    args = (human.pumps, human.length_m, human.hand_range_m, settings.capture(config),
             human.balance_after_s, human.pump_accel_m_s2)
-    key = motion_key("swing_up", args=args)
-    return cached_motion(key, lambda: swing_up_motion(
-        human.pumps, human.length_m, human.hand_range_m, settings.capture(config),
-        human.balance_after_s, human.pump_accel_m_s2))
+    return cached_motion(motion_key("swing_up", args=args), lambda: swing_up_motion(*args))
 
 
 def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:

@@ -9,7 +9,9 @@ The protocol is one JSON line per message on the worker's stdin and stdout: the 
 tracking settings, the worker answers with its verdict (`ready`, `skip` with the line to print,
 or `error` with an InputError's line); the job then sends its staging folder and the worker
 answers `done` (or `error`). SIGINT and SIGTERM stop the worker as they stop a job: runs being
-logged end KILLED; the job sends SIGTERM to a worker it leaves behind.
+logged end KILLED; the job sends SIGTERM to a worker it leaves behind. A sweep's job does the
+same work in its own process instead (`InProcessTracking`), which imports MLflow once for all
+the jobs it runs.
 """
 
 from __future__ import annotations

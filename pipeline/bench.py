@@ -482,8 +482,8 @@ def noop_pipeline(target: Path, stages: int) -> Path:
 
 def bench_dvc(work: Path) -> dict:
     """`dvc repro -f` of the default pipeline in a copy of the project, against DVC's own cost:
-    `dvc repro -f` of as many no-op stages. Each after a first `dvc repro` (the store, DVC's
-    state); the pair measured alternately."""
+    `dvc repro -f` of as many no-op stages, one after the other, each after a first
+    `dvc repro` of its repository (the store, DVC's state)."""
     env = user_env()
     dvc = str(Path(sys.executable).parent / "dvc")
     stages = len(DVC_STAGES) - 1 + UNROLLED_TRIALS + 1  # a stage per trial, and the report

@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 export DVC_NO_ANALYTICS := 1
 export MPLBACKEND := Agg
 
-.PHONY: setup repro test test-other-cpu test-fast lint params clean
+.PHONY: setup repro test test-other-cpu test-fast lint params ui clean
 
 setup: $(STAMP)
 
@@ -37,6 +37,12 @@ test-other-cpu: setup
 
 test-fast: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -n $(WORKERS) -m "not slow"
+
+# The MLflow UI over outputs/, wherever the project now is; prints the URL of the runs view.
+PORT ?= 5000
+
+ui: setup
+	$(BIN)/python -m pipeline.ui --port $(PORT)
 
 lint: setup
 	$(BIN)/ruff check .

@@ -48,6 +48,7 @@ from pipeline.dvc_stages import STAGES as DVC_STAGES
 from pipeline.dvc_stages import UNROLLED_TRIALS
 from pipeline.machine import describe, machine
 from pipeline.motion_cache import CACHE as MOTION_CACHE
+from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, project_commit
 from pipeline.steps.fit import fit
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
@@ -622,16 +623,21 @@ def main(argv: list[str] | None = None) -> int:
         one = planning_case(["model=parametric", "demo=one_pump"], work)
         two = planning_case(["model=parametric", "demo=two_pump"], work)
         local = planning_case(["model=nonparametric", "demo=one_pump"], work)
-        results.update(bench_parametric(one, "one_pump", repeats))
-        results.update(bench_parametric(two, "two_pump", repeats))
-        results.update(bench_nonparametric(local, one, repeats))
-        results.update(bench_executor(one, our_plan(one), repeats))
-        results.update(bench_horizons(one, (75, 150) if args.quick else (75, 150, 300), repeats))
-        results.update(bench_lwr((1000, 10000) if args.quick else (1000, 10000, 100000), 75))
-        results.update(bench_imports(1 if args.quick else 3))
-        results.update(bench_jobs(work, 1 if args.quick else 3, args.quick))
+        parts: list[Callable[[], dict]] = [
+            lambda: bench_parametric(one, "one_pump", repeats),
+            lambda: bench_parametric(two, "two_pump", repeats),
+            lambda: bench_nonparametric(local, one, repeats),
+            lambda: bench_executor(one, our_plan(one), repeats),
+            lambda: bench_horizons(one, (75, 150) if args.quick else (75, 150, 300), repeats),
+            lambda: bench_lwr((1000, 10000) if args.quick else (1000, 10000, 100000), 75),
+            lambda: bench_imports(1 if args.quick else 3),
+            lambda: bench_jobs(work, 1 if args.quick else 3, args.quick),
+        ]
         if not args.quick:
-            results.update(bench_dvc(work))
+            parts.append(lambda: bench_dvc(work))
+        for measure in progress(parts, "bench parts"):
+            results.update(measure())
+        if not args.quick:
             results["dvc_repro_overhead_ratio"] = (
                 (results["dvc_repro_s"] - results["dvc_floor_s"]) / results["default_job_s"])
     args.output.parent.mkdir(parents=True, exist_ok=True)

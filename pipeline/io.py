@@ -33,6 +33,13 @@ from stages.vocabulary import (
 )
 
 
+def _umask() -> int:
+    """The process's file-creation mask (reading it means setting it: set back at once)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
 @contextlib.contextmanager
 def atomic_output(path: Path) -> Iterator[Path]:
     """Yield a temporary path beside `path`; on success rename it over `path`, else remove it."""
@@ -44,9 +51,7 @@ def atomic_output(path: Path) -> Iterator[Path]:
     try:
         yield tmp
         # mkstemp makes the file private (0600); give it the permissions of an ordinary file.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         tmp.unlink(missing_ok=True)
@@ -64,6 +69,8 @@ def replaced_folder(folder: Path, whole: bool = True) -> Iterator[Path]:
     folder = Path(folder)
     folder.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.staging."))
+    # mkdtemp makes the folder private (0700); the folder it becomes is an ordinary one.
+    os.chmod(staging, 0o777 & ~_umask())
     try:
         yield staging
         with signals_deferred():

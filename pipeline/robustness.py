@@ -40,6 +40,7 @@ from pipeline.cem import CemSettings, cem_search
 from pipeline.config import Config, RobustnessConfig, compose, compose_robustness
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
+from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, code_digest, project_commit
 from pipeline.report import table as markdown_table
 from pipeline.steps.sequence import run_trials
@@ -170,7 +171,10 @@ def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
     plants = draw_plants(study)
     todo = tasks(study, configs, plants)
     begin = time.perf_counter()
-    results = Parallel(n_jobs=workers(study.n_jobs))(delayed(run_task)(t) for t in todo)
+    # joblib's generator yields the results in order as they come: the bar moves as jobs end.
+    pending = Parallel(n_jobs=workers(study.n_jobs), return_as="generator")(
+        delayed(run_task)(t) for t in todo)
+    results = list(progress(pending, "robustness jobs", total=len(todo)))
     wall = time.perf_counter() - begin
     by_plant: dict[int, dict] = {p.index: {} for p in plants}
     for task, result in zip(todo, results, strict=True):

@@ -73,8 +73,12 @@ def main(cfg: DictConfig) -> float:
         _discard_if_empty(job_dir)
         return 0.0
     trials = summary["trials_to_success"]
-    print(f"{config.job_name()}: {'success on trial ' + str(trials) if trials else 'no success'}"
-          f" ({len(summary['trials'])} trials) -> {job_dir / 'summary.json'}")
+    # A sweep's job is numbered as Hydra's launch lines number it ("#3 : seed=1"), and its line
+    # is flushed at once: a sweep's workers write to a pipe, which would hold it to the end.
+    number = f"#{hydra.job.num} " if hydra.mode == RunMode.MULTIRUN else ""
+    print(f"{number}{config.job_name()}: "
+          f"{'success on trial ' + str(trials) if trials else 'no success'}"
+          f" ({len(summary['trials'])} trials) -> {job_dir / 'summary.json'}", flush=True)
     return float(trials or 0)
 
 

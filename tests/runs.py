@@ -9,6 +9,7 @@ import copy
 import json
 import os
 import signal
+import socket
 import subprocess
 import sys
 from collections.abc import Iterator
@@ -22,6 +23,13 @@ from pipeline.project import PROJECT_ROOT
 # the tracking settings say where results are logged (the trial loop never reads them) and the
 # config digest hashes them. summary.json holds no paths, timestamps or run ids.
 NOT_COMPARED = ("config.tracking", "config_digest")
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on right now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
 
 
 def numbers(summary: dict) -> dict:

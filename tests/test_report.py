@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import stat
 import subprocess
 import sys
 from pathlib import Path
@@ -49,8 +51,10 @@ def test_trials_to_success_median_counts_a_failed_seed_as_never(tmp_path):
     by_demo = {c.choices["demo.name"]: c for c in configurations}
     assert by_demo["one_pump"].median() == 3 and by_demo["two_pump"].median() is None
     table = report.success_table(configurations)
-    assert "| 3 | 2 | 3 | 2-3 | 0:2 1:3 2:– |" in table
-    assert "| 3 | 1 | – | 4 | 0:– 1:– 2:4 |" in table
+    assert "| 3 | 2 | 3 | 2-3 | seed 0: trial 2, seed 1: trial 3, seed 2: none |" in table
+    assert "| 3 | 1 | – | 4 | seed 0: none, seed 1: none, seed 2: trial 4 |" in table
+    lone = report.group([report.Job(_summary(0, 2, 2, ["demo=one_pump"]), None)])
+    assert "| 1 | 1 | 2 | one seed | seed 0: trial 2 |" in report.success_table(lone)
     assert by_demo["two_pump"].representative().seed == 0  # the median (never): lowest seed
 
 
@@ -80,6 +84,23 @@ def test_paper_claims_state_the_difference():
     assert "stalls on the same trial as the paper" in rows[
         "Two-pump, parametric, no adjustment: learning stalls (Figure 7, Table 1)"]
     assert "not run" in rows["Two-pump, nonparametric with c search: succeeds (Figure 10)"]
+    alpha = rows["Eq. 1 fitted to trial 1, one-pump (§6.1)"]
+    assert "(range" in alpha  # three seeds: a range; one seed has none (test_report_of_one_job)
+
+
+def test_report_of_one_job_is_in_plain_words_and_world_readable(tmp_path):
+    """One job: '1 job', no range over one seed, the seed's trial in words; the report folder
+    and its files are as readable as any other output (the umask's, not mkdtemp's 0700)."""
+    out = report.write_report([report.Job(_summary(0, 2, 2, []), None)], tmp_path / "report",
+                              "test", stamped=False)
+    text = out.read_text()
+    assert "1 job in 1 configuration." in text and "seed 0: trial 2" in text
+    assert "(range" not in text
+    umask = os.umask(0)
+    os.umask(umask)
+    for path in (out.parent, *out.parent.iterdir()):
+        expected = (0o777 if path.is_dir() else 0o666) & ~umask
+        assert stat.S_IMODE(path.stat().st_mode) == expected, path
 
 
 def _report_cli(*args: str) -> subprocess.CompletedProcess:
@@ -134,7 +155,8 @@ def test_two_pump_sweep_on_the_drag_robot_and_its_report(tmp_path):
     texts = [(tmp_path / d / "report.md").read_text() for d in ("a", "b")]
     for text, folder in zip(texts, ("a", "b"), strict=True):
         assert "robot=drag demo=two_pump model=parametric adjust=none | 1 | 0 | – |" in text
-        assert f"| 1 | 1 | {k} | {k} | 0:{k} |" in text
+        assert f"| 1 | 1 | {k} | one seed | seed 0: trial {k} |" in text
+        assert "2 jobs in 2 configurations" in text
         assert "## Table 1" in text and "| 4 | 0.0" in text
         for image in ("trials_to_success.png", "figure7_0.png", "figure9_1.png"):
             assert (tmp_path / folder / image).stat().st_size > 10_000

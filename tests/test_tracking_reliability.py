@@ -16,7 +16,6 @@ import http.server
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -28,6 +27,7 @@ from typing import Any
 
 import pytest
 import yaml
+from runs import free_port
 
 from pipeline.config import compose
 from pipeline.pause import PAUSE_ENV
@@ -38,13 +38,6 @@ MLFLOW = Path(sys.executable).with_name("mlflow")
 SERVER_START_S = 120
 ENV = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
 PAUSED_S = 900  # a job reaches its pause point in well under a minute on an idle machine
-
-
-def _free_port() -> int:
-    """A TCP port on 127.0.0.1 that nothing listens on right now."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def _start(args: list[str], module: str = "pipeline.run", cwd: Path = PROJECT_ROOT,
@@ -169,7 +162,7 @@ def _check_job_runs(uri: str, experiment: str, summary: dict) -> tuple[int, int,
 def mlflow_server(tmp_path_factory) -> Iterator[tuple[str, Path]]:
     """A real `mlflow server` on 127.0.0.1 with a temporary SQLite backend and artifact folder."""
     folder = tmp_path_factory.mktemp("server")
-    port = _free_port()
+    port = free_port()
     uri = f"http://127.0.0.1:{port}"
     artifacts = folder / "artifacts"
     with open(folder / "server.log", "w") as log:
@@ -237,7 +230,7 @@ def test_unreachable_server_stops_in_seconds_before_any_trial(tmp_path, multirun
     """Nothing listens on the port: one line naming the URI, exit 2, no folder, no retry loop
     (the line names the job's own /health check, which runs before MLflow's client, whose
     retries would take minutes; asserted by what ended the job, not by a clock)."""
-    uri = f"http://127.0.0.1:{_free_port()}"
+    uri = f"http://127.0.0.1:{free_port()}"
     where = (["-m", f"hydra.sweep.dir={tmp_path}/sweep", "seed=0,1"] if multirun
              else [f"hydra.run.dir={tmp_path}/job"])
     started = time.monotonic()

@@ -9,7 +9,13 @@ from dataclasses import dataclass
 
 from pipeline.report.configurations import CHOICES, Configuration, matching, pooled
 from pipeline.report.jobs import Job
-from pipeline.report.markdown import median_text, median_trials_text, range_text, table
+from pipeline.report.markdown import (
+    median_text,
+    median_trials_text,
+    range_note,
+    summary_text,
+    table,
+)
 
 
 def first_stall(job: Job) -> int | None:
@@ -38,9 +44,8 @@ def _success_measure(paper_trial: int | None) -> Callable[[Configuration], tuple
         outcomes = config.outcomes()
         ok = sum(v is not None for v in outcomes)
         middle = config.median()
-        ours = (f"median {median_trials_text(middle)}"
-                f" (range {range_text(outcomes)}), {ok}/{len(outcomes)} succeed by trial "
-                f"{config.max_trials}")
+        ours = (f"median {median_trials_text(middle)}{range_note(outcomes)}, "
+                f"{ok}/{len(outcomes)} succeed by trial {config.max_trials}")
         if paper_trial is None:
             return ours, ""
         if middle is None:
@@ -59,8 +64,8 @@ def _imitation_measure(config: Configuration) -> tuple[str, str]:
     firsts = [t for t in firsts if t]
     ok = sum(bool(t["success"]) for t in firsts)
     heights = [t["max_height"] for t in firsts]
-    ours = (f"{ok}/{len(firsts)} succeed; highest point {range_text(heights, 2)} "
-            "(0 hanging, 1 upright)")
+    ours = (f"{ok}/{len(firsts)} succeed; highest point {summary_text(heights, 2)}"
+            " (0 hanging, 1 upright)")
     return ours, "as in the paper" if ok == 0 else f"{ok} imitations succeed, the paper's fail"
 
 
@@ -72,8 +77,7 @@ def _alpha_measure(config: Configuration) -> tuple[str, str]:
     if not a1:
         return "no trial 2", ""
     m1, m2 = statistics.median(a1), statistics.median(a2)
-    ours = (f"a1 {m1:.4f} (range {range_text(a1, 4)}), a2 {m2:.4f} "
-            f"(range {range_text(a2, 4)})")
+    ours = f"a1 {m1:.4f}{range_note(a1, 4)}, a2 {m2:.4f}{range_note(a2, 4)}"
     return ours, f"a1 {100 * (m1 / 0.0056 - 1):+.0f}%, a2 {100 * (m2 / 0.5506 - 1):+.1f}%"
 
 
@@ -82,8 +86,8 @@ def _halfway_measure(config: Configuration) -> tuple[str, str]:
     seconds = [j.trial(2) for j in config.jobs]
     heights = [t["max_height"] for t in seconds if t]
     up = sum(bool(t["success"]) for t in seconds if t)
-    ours = (f"highest point median {median_text(heights, 2)} (range "
-            f"{range_text(heights, 2)}), {up}/{len(heights)} succeed on trial 2")
+    ours = (f"highest point {summary_text(heights, 2)}, "
+            f"{up}/{len(heights)} succeed on trial 2")
     if not heights:
         return ours, ""
     middle = statistics.median(heights)
@@ -99,7 +103,7 @@ def _stall_measure(paper_trial: int) -> Callable[[Configuration], tuple[str, str
         ok = sum(v is not None for v in outcomes)
         stalls = [first_stall(j) for j in config.jobs]
         ours = (f"{ok}/{len(outcomes)} succeed by trial {config.max_trials}; first stall "
-                f"recorded on trial {median_text(stalls, 0)} (range {range_text(stalls)})")
+                f"recorded on trial {median_text(stalls, 0)}{range_note(stalls)}")
         if ok == 0:
             middle = statistics.median([s for s in stalls if s is not None] or [math.nan])
             if math.isnan(middle):

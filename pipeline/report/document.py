@@ -19,6 +19,7 @@ from pipeline.report.claims import claims_table
 from pipeline.report.configurations import Configuration, group
 from pipeline.report.figures import learning_figures, success_figure
 from pipeline.report.jobs import Job
+from pipeline.report.markdown import counted
 from pipeline.report.tables import choice_tables, success_table, table_1, variants_text
 
 
@@ -42,7 +43,8 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
              if stamped else "")
     parts = [
         "# Robot learning from demonstration: our runs beside Atkeson & Schaal (1997)",
-        f"Source: `{source}`, {n_jobs} jobs in {len(configurations)} configurations.{stamp}",
+        f"Source: `{source}`, {counted(n_jobs, 'job')} in "
+        f"{counted(len(configurations), 'configuration')}.{stamp}",
         "## Trials to success",
         "The trial on which the pendulum was first swung up and balanced, over the seeds run. "
         "The median counts a seed that never succeeded as later than any trial.",

@@ -41,14 +41,17 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
     for row, c in enumerate(configurations):
         outcomes = c.outcomes()
         values = sorted(top + 1 if v is None else v for v in outcomes)
+        # Seeds with the same trial stack downwards inside the row's band (row ± 0.4).
+        step = min(0.08, 0.6 / max(values.count(v) for v in values))
         offsets = {}
         for v in values:
             offsets[v] = offsets.get(v, 0) + 1
-            ax.plot(v, row + 0.06 * (offsets[v] - 1) - 0.27, "o", ms=4,
+            ax.plot(v, row - 0.3 + step * (offsets[v] - 1), "o", ms=4, clip_on=False,
                     color="tab:red" if v > top else "tab:blue")
         middle = c.median()
         if middle is not None:
-            ax.plot([middle, middle], [row - 0.3, row + 0.5], color="black", linewidth=1.5)
+            ax.plot([middle, middle], [row - 0.4, row + 0.4], color="black", linewidth=1.5)
+    ax.set_ylim(-0.5, len(configurations) - 0.5)
     ax.set_yticks(range(len(configurations)), [c.label for c in configurations], fontsize=8)
     ax.set_xticks(range(1, top + 2), [*map(str, range(1, top + 1)), "none"])
     ax.set_xlabel("trial of first success (dots: seeds; bar: median; red: no success)")

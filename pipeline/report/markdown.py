@@ -31,6 +31,31 @@ def range_text(values: list[float | int | None], digits: int = 0) -> str:
     return f"{low:.{digits}f}" if low == high else f"{low:.{digits}f}-{high:.{digits}f}"
 
 
+def range_note(values: list[float | int | None], digits: int = 0) -> str:
+    """' (range a-b)' over the known values, '' unless there are two or more: one seed has none."""
+    known = [v for v in values if v is not None]
+    return f" (range {range_text(known, digits)})" if len(known) > 1 else ""
+
+
+def summary_text(values: list[float | None], digits: int) -> str:
+    """One seed's value as it is; several as 'median m (range a-b)'; '–' if none."""
+    known = [v for v in values if v is not None]
+    if len(known) < 2:
+        return median_text(known, digits)
+    return f"median {median_text(known, digits)}{range_note(known, digits)}"
+
+
+def counted(n: int, noun: str) -> str:
+    """'1 job', '2 jobs': a count with its noun in the right number."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def per_seed_text(outcomes: dict[int, int | None]) -> str:
+    """Each seed's trial of first success in words: 'seed 0: trial 2, seed 1: none'."""
+    return ", ".join(f"seed {seed}: {'none' if k is None else f'trial {k}'}"
+                     for seed, k in outcomes.items())
+
+
 def median_text(values: list[float | None], digits: int) -> str:
     """Median of the known values, '–' if none."""
     known = [v for v in values if v is not None]

@@ -6,6 +6,7 @@ from pipeline.report.configurations import Configuration, matching
 from pipeline.report.markdown import (
     median_trials_text,
     number_text,
+    per_seed_text,
     range_text,
     short_text,
     table,
@@ -28,10 +29,10 @@ def success_table(configurations: list[Configuration]) -> str:
         middle = c.median()
         rows.append([c.label, str(len(c.jobs)), f"{sum(v is not None for v in outcomes)}",
                      median_trials_text(middle),
-                     range_text(outcomes),
-                     " ".join(f"{j.seed}:{trials_text(j.trials_to_success)}" for j in c.jobs)])
+                     range_text(outcomes) if len(c.jobs) > 1 else "one seed",
+                     per_seed_text({j.seed: j.trials_to_success for j in c.jobs})])
     return table(["configuration", "seeds", "succeeded", "median", "range",
-                   "trials to success per seed (–: none by trials.max)"], rows)
+                   "trial of first success, per seed (none: not by trials.max)"], rows)
 
 
 def variants_text(configurations: list[Configuration]) -> list[str]:
@@ -78,11 +79,11 @@ def choice_tables(configurations: list[Configuration]) -> list[str]:
                 f"{PARAMETER_SYMBOLS.get(name, name)} {chose[f'choice_score_{name}']:+.2f}"
                 for name in PARAMETER_SYMBOLS if chose and f"choice_score_{name}" in chose)
             searched = [t for t in trials if t.get("searched")]
-            values = " ".join(f"{t['trial']}:{t[t['searched']]:g}" for t in searched)
+            values = ", ".join(f"trial {t['trial']}: {t[t['searched']]:g}" for t in searched)
             rows.append([str(job.seed), str(chose["trial"]) if chose else "–",
                          PARAMETER_SYMBOLS.get(chose["chosen"], chose["chosen"]) if chose else "–",
                          scores, values, trials_text(job.trials_to_success)])
         tables.append(f"{c.label}:\n\n" + table(
-            ["seed", "chosen after trial", "parameter", "scores", "values tried (trial:value)",
+            ["seed", "chosen after trial", "parameter", "scores", "values tried",
              "trials to success"], rows))
     return tables

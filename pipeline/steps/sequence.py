@@ -128,24 +128,30 @@ def run_trials(config: Config, job: Path, between: Callable[[], None] | None = N
     """The whole job in-process: the demonstration, then trials until success or trials.max.
 
     `between` is called after each step (the tracking worker's verdict may stop the job).
-    `timings.json` gets each step's seconds summed over the trials, imports not counted, and
-    `compute_s`, the learning's: the trial steps' sum.
+    `timings.json` gets each step's seconds summed over the trials, imports not counted;
+    `compute_s`, the learning's: the trial steps' sum; and the wall-clock (Unix) times the job
+    started and each trial began and ended, which its MLflow runs show.
     """
     job = Path(job)
     between = between or (lambda: None)
     seconds: dict[str, float] = {}
+    started = time.time()
+    trials_wall: dict[str, list[float]] = {}
     for step in (DEMONSTRATE, INGEST):
         seconds[step.name] = step.run(config, job)
         between()
     for k in range(1, config.trials.max + 1):
+        begin = time.time()
         for step in TRIAL_STEPS:
             seconds[step.name] = seconds.get(step.name, 0.0) + step.run(config, job, k)
             between()
+        trials_wall[str(k)] = [begin, time.time()]
         # A test may hold the job here, trial k's outputs staged (pipeline.pause); else a no-op.
         pause_point("trial_done")
         if learner_before(job, k + 1).succeeded:
             break
     compute = sum(seconds[step.name] for step in TRIAL_STEPS)
-    io.write_json(job / TIMINGS, {"steps_s": seconds, "compute_s": compute})
+    io.write_json(job / TIMINGS, {"steps_s": seconds, "compute_s": compute,
+                                  "started": started, "trials_wall": trials_wall})
     return summarize(config, job, config.trials.max)
 

@@ -34,6 +34,12 @@ def numeric(value: Any) -> float | None:
 
 
 def trial_metrics(trial: dict) -> list[tuple[str, float, int]]:
-    """Every numeric field of a trial summary as (key, value, step 0); None fields are left out."""
+    """Every numeric field of a trial summary as (key, value, step = the trial's number), so a
+    trial's run and its job's learning curve line up in charts; None fields are left out."""
     values = ((k, numeric(v)) for k, v in trial.items() if k != "trial")
-    return [(k, v, 0) for k, v in values if v is not None]
+    return [(k, v, int(trial["trial"])) for k, v in values if v is not None]
+
+
+def nonempty(tags: dict[str, object]) -> dict[str, str]:
+    """Tags as strings, those without a value (None, '') left out."""
+    return {k: str(v) for k, v in tags.items() if v is not None and str(v) != ""}

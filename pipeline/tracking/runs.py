@@ -16,14 +16,19 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from pipeline import io
 from pipeline.config import job_name
 from pipeline.errors import signals_deferred
 from pipeline.pause import pause_point
 from pipeline.project import project_commit
-from pipeline.tracking.params import flatten, trial_metrics
+from pipeline.steps.sequence import TIMINGS
+from pipeline.tracking.description import job_description, trial_description
+from pipeline.tracking.names import outcome_words, trial_title
+from pipeline.tracking.params import flatten, nonempty, trial_metrics
 from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
 
 CHOICE_TAGS = ("model", "demo", "adjust", "robot", "seed")
+NOTE = "mlflow.note.content"  # the run's description in the MLflow UI (Markdown)
 TRIAL_FILES = ("trial.png", "record.npz", "plan.npz", "evaluation.json", "model.json",
                "trial.rrd")
 
@@ -62,42 +67,57 @@ def _log_files(client, run_id: str, paths: list[Path], artifact_path: str | None
 
 
 @contextlib.contextmanager
-def _run(**start: Any) -> Iterator[Any]:
-    """mlflow.start_run(**start) as a block whose run ends KILLED on SIGINT/SIGTERM, never RUNNING.
+def _run(client, experiment_id: str, name: str, tags: dict[str, str],
+         times: tuple[float, float] | None = None) -> Iterator[str]:
+    """A run as a block, yielding its id: FINISHED at the end, FAILED on an error, KILLED on
+    SIGINT/SIGTERM, never left RUNNING.
 
-    Signals are held while the run is created and while it is ended (FINISHED, FAILED on an
-    error, KILLED on a signal), so a run never escapes both and no signal lands inside those
-    store calls (see `_store_call`).
+    `times` are the wall-clock (Unix) start and end of what the run stands for, where known;
+    else the run spans its own logging. Signals are held while the run is created and while
+    it is ended, so a run never escapes both and no signal lands inside those store calls (see
+    `_store_call`).
     """
-    import mlflow
+    from mlflow.tracking.context.registry import resolve_tags  # user and source, as start_run
 
-    active = _store_call(mlflow.start_run, **start)
+    start_ms, end_ms = (None, None) if times is None else (int(1000 * t) for t in times)
+    run = _store_call(client.create_run, experiment_id, start_time=start_ms,
+                      tags=resolve_tags(tags), run_name=name)
+    run_id = run.info.run_id
     try:
-        yield active
+        yield run_id
     except KeyboardInterrupt:  # pipeline.errors.Interrupted included
-        _store_call(mlflow.end_run, "KILLED")
+        _store_call(client.set_terminated, run_id, "KILLED")
         raise
     except BaseException:
-        _store_call(mlflow.end_run, "FAILED")
+        _store_call(client.set_terminated, run_id, "FAILED")
         raise
-    _store_call(mlflow.end_run, "FINISHED")
+    _store_call(client.set_terminated, run_id, "FINISHED", end_time=end_ms)
+
+
+def _trial_times(job: Path) -> tuple[float | None, dict[int, tuple[float, float]]]:
+    """When the job started and each trial ran (wall clock), from the job's timings.json;
+    nothing for a job whose steps ran as DVC stages, which keep no wall times."""
+    path = job / TIMINGS
+    if not path.is_file():
+        return None, {}
+    timings = io.read_json(path)
+    trials = {int(k): (begin, end) for k, (begin, end) in timings.get("trials_wall", {}).items()}
+    return timings.get("started"), trials
 
 
 def _job_tags(summary: dict, job_dir: Path) -> dict[str, str]:
     """The parent run's tags: the user's choices, the digests, the verdict and the job folder."""
     config = summary["config"]
-    tags = {
+    return nonempty({
         "model": config["model"]["kind"], "demo": config["demo"]["name"],
         "adjust": config["adjust"]["strategy"], "robot": config["robot"]["name"],
-        "seed": str(config["seed"]), DIGEST_TAG: summary["config_digest"],
-        CODE_TAG: summary.get("code_digest", ""),
+        "seed": config["seed"], DIGEST_TAG: summary["config_digest"],
+        CODE_TAG: summary.get("code_digest"),
         "success": str(bool(summary["success"])).lower(),
-        "job_dir": str(Path(job_dir).resolve()),
-    }
-    commit = project_commit()
-    if commit:  # the DVC report leaves the commit out of its outputs; the run keeps it
-        tags["commit"] = commit
-    return tags
+        "job_dir": Path(job_dir).resolve(),
+        # The DVC report leaves the commit out of its outputs; the run keeps it.
+        "commit": project_commit(),
+    })
 
 
 def _job_metrics(summary: dict) -> list[tuple[str, float, int]]:
@@ -107,17 +127,16 @@ def _job_metrics(summary: dict) -> list[tuple[str, float, int]]:
     if summary.get("trials_to_success") is not None:
         metrics.append(("trials_to_success", float(summary["trials_to_success"]), 0))
     for trial in trials:
-        metrics += [(k, v, trial["trial"]) for k, v, _ in trial_metrics(trial)
-                    if not isinstance(trial[k], bool)]
+        metrics += [m for m in trial_metrics(trial) if not isinstance(trial[m[0]], bool)]
     return metrics
 
 
 def _trial_tags(trial: dict, tags: dict[str, str]) -> dict[str, str]:
     """A trial run's tags: the job's choices too, so the UI groups nested runs by them."""
-    return {**{key: tags[key] for key in CHOICE_TAGS},
-            "outcome": str(trial["outcome"]), "kind": str(trial["kind"]),
-            "trial": str(trial["trial"]), "stall_reasons": trial.get("stall_reasons") or "",
-            "searched": trial.get("searched") or "", "chosen": trial.get("chosen") or ""}
+    return nonempty({**{key: tags[key] for key in CHOICE_TAGS},
+                     "outcome": outcome_words(trial["outcome"]), "kind": trial["kind"],
+                     "trial": trial["trial"], "stall_reasons": trial.get("stall_reasons"),
+                     "searched": trial.get("searched"), "chosen": trial.get("chosen")})
 
 
 def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,
@@ -126,13 +145,11 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
 
     `job` holds the files to log; `job_dir` (default `job`) is where they end up, as a tag.
     """
-    import mlflow
     from mlflow import MlflowClient
 
     job = Path(job)
     # Otherwise MLflow prints each run's URL to stdout.
     os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")
-    mlflow.set_tracking_uri(uri)
     client = MlflowClient(tracking_uri=uri)
     found = client.get_experiment_by_name(experiment)
     experiment_id = (found.experiment_id if found is not None and found.lifecycle_stage == "active"
@@ -142,16 +159,20 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
     tags = _job_tags(summary, job_dir or job)
     metrics = _job_metrics(summary)
 
-    with _run(experiment_id=experiment_id, run_name=job_name(config),
-              tags=tags) as parent:
-        parent_id = parent.info.run_id
+    started, trial_times = _trial_times(job)
+    where = Path(job_dir or job).resolve()
+    recorded = rrd is not None
+    parent_tags = {**tags, NOTE: job_description(summary, where, recorded, bool(trial_times))}
+    parent_times = (started, time.time()) if started is not None else None
+    with _run(client, experiment_id, job_name(config), parent_tags, parent_times) as parent_id:
         _log_batch(client, parent_id, params, metrics)
         for trial in summary["trials"]:
             k = trial["trial"]
             folder = job / "trials" / str(k)
-            with _run(experiment_id=experiment_id, run_name=f"trial {k}",
-                      nested=True, tags=_trial_tags(trial, tags)) as child:
-                child_id = child.info.run_id
+            child_tags = {**_trial_tags(trial, tags), "mlflow.parentRunId": parent_id,
+                          NOTE: trial_description(trial, where, recorded, k in trial_times)}
+            with _run(client, experiment_id, trial_title(trial), child_tags,
+                      trial_times.get(k)) as child_id:
                 child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}
                 _log_batch(client, child_id, child_params, trial_metrics(trial))
                 _log_files(client, child_id, [folder / name for name in TRIAL_FILES])

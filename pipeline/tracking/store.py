@@ -23,6 +23,9 @@ if TYPE_CHECKING:
 
 HEALTH_TIMEOUT_S = 5.0  # a live server answers /health at once; a dead one must fail fast
 DIGEST_TAG = "config_digest"
+# MLflow 3's UI opens an experiment of this kind in its runs view ("Model training"), not in
+# the GenAI view that a new experiment without the tag opens in.
+KIND_TAG, KIND = "mlflow.experimentKind", "custom_model_development"
 CODE_TAG = "code_digest"
 
 
@@ -91,10 +94,13 @@ def ensure_store(uri: str, experiment: str, artifact_root: str | None) -> str:
     if found is not None:
         if found.lifecycle_stage == "deleted":
             client.restore_experiment(found.experiment_id)
+        if found.tags.get(KIND_TAG) != KIND:
+            client.set_experiment_tag(found.experiment_id, KIND_TAG, KIND)
         return found.experiment_id
     try:
         return client.create_experiment(
-            experiment, artifact_location=_artifact_location(uri, experiment, artifact_root))
+            experiment, artifact_location=_artifact_location(uri, experiment, artifact_root),
+            tags={KIND_TAG: KIND})
     except MlflowException:  # another process created it between the lookup and now
         found = client.get_experiment_by_name(experiment)
         if found is None:

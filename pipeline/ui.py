@@ -1,0 +1,163 @@
+"""`python -m pipeline.ui` (`make ui`): the MLflow UI over the project's store, wherever it is now.
+
+A SQLite store keeps each experiment's and each run's artifact location as an absolute
+`file://` URI, so a copied or moved `outputs/` folder would show no artifacts. This command
+first points every location inside an `mlartifacts/` folder at the `mlartifacts/` beside the
+store as it is now, then starts `mlflow server` on 127.0.0.1 over the store and prints the URL
+of the experiment's runs view once the server answers. Ctrl-C stops the server.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import socket
+import sqlite3
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path, PurePosixPath
+from urllib.parse import urlparse
+from urllib.request import url2pathname
+
+from pipeline.config import compose
+from pipeline.errors import exit_on_input_error, interruptible
+from pipeline.project import PROJECT_ROOT
+from pipeline.tracking.store import default_store, sqlite_path
+from stages.vocabulary import InputError
+
+ARTIFACTS = "mlartifacts"  # the artifact folder beside the store (pipeline.tracking.store)
+HOST = "127.0.0.1"  # the UI is for this machine's user; a shared server is `mlflow server`
+START_TIMEOUT_S = 120.0  # the server answers in about 12 s on a 2-core machine
+
+
+def moved(location: str, artifacts: Path) -> str | None:
+    """`location` re-rooted at `artifacts` if it is a local path inside an `mlartifacts/`
+    folder, else None (an object store, a server's `mlflow-artifacts:`, another folder)."""
+    parsed = urlparse(location)
+    if parsed.scheme not in ("", "file"):
+        return None
+    path = PurePosixPath(url2pathname(parsed.path) if parsed.scheme else location)
+    parts = path.parts
+    if ARTIFACTS not in parts:
+        return None
+    inside = parts[len(parts) - 1 - parts[::-1].index(ARTIFACTS) + 1:]
+    return artifacts.joinpath(*inside).as_uri()
+
+
+def relocate(db: Path) -> int:
+    """Point the store's artifact locations at the `mlartifacts/` beside `db`; return how many
+    experiments and runs changed. MLflow has no call that changes a location, hence SQL on its
+    `experiments` and `runs` tables (their columns are those of every MLflow since 1.0)."""
+    artifacts = (db.parent / ARTIFACTS).resolve()
+    changed = 0
+    with sqlite3.connect(db) as connection:
+        for table, key, column in (("experiments", "experiment_id", "artifact_location"),
+                                   ("runs", "run_uuid", "artifact_uri")):
+            rows = connection.execute(f"SELECT {key}, {column} FROM {table}").fetchall()
+            for row_id, location in rows:
+                new = moved(location or "", artifacts)
+                if new is not None and new != location:
+                    connection.execute(f"UPDATE {table} SET {column} = ? WHERE {key} = ?",
+                                       (new, row_id))
+                    changed += 1
+    return changed
+
+
+def experiment_id(db: Path, name: str) -> str | None:
+    """The id of the active experiment `name` in the store, None if it has none."""
+    with sqlite3.connect(db) as connection:
+        row = connection.execute("SELECT experiment_id FROM experiments WHERE name = ? AND "
+                                 "lifecycle_stage = 'active'", (name,)).fetchone()
+    return None if row is None else str(row[0])
+
+
+def runs_url(base: str, experiment: str | None) -> str:
+    """The UI page of the experiment's runs (the experiments list without one)."""
+    if experiment is None:
+        return f"{base}/#/experiments"
+    return f"{base}/#/experiments/{experiment}/runs?workflowType=machine_learning"
+
+
+def _port_free(port: int) -> bool:
+    """Whether nothing listens on HOST:port."""
+    with socket.socket() as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind((HOST, port))
+        except OSError:
+            return False
+    return True
+
+
+def _wait_until_healthy(base: str, server: subprocess.Popen) -> None:
+    """Return once the server answers /health; raise if it exits or never answers."""
+    deadline = time.monotonic() + START_TIMEOUT_S
+    while time.monotonic() < deadline:
+        if server.poll() is not None:
+            raise InputError(f"mlflow server exited with status {server.returncode} before "
+                             "answering (its output is above)")
+        try:
+            with urllib.request.urlopen(f"{base}/health", timeout=2) as response:
+                if response.read(8).strip() == b"OK":
+                    return
+        except (urllib.error.URLError, OSError):
+            pass
+        time.sleep(0.5)  # polling a server that is starting: it cannot tell us when it is up
+    raise InputError(f"mlflow server did not answer {base}/health in {START_TIMEOUT_S:.0f} s")
+
+
+def serve(outputs: Path, experiment: str, port: int) -> int:
+    """Relocate the store in `outputs`, serve it on HOST:port until stopped; the exit status."""
+    db = Path(outputs) / "mlflow.db"
+    if not db.is_file():
+        raise InputError(f"{db}: no MLflow store (expected one written by `make repro` or a "
+                         "job with tracking on)")
+    if not _port_free(port):
+        raise InputError(f"--port {port}: {HOST}:{port} is in use (expected a free port, "
+                         f"e.g. `make ui PORT={port + 1}`)")
+    changed = relocate(db)
+    if changed:
+        print(f"pointed {changed} artifact locations at {(db.parent / ARTIFACTS).resolve()}")
+    base = f"http://{HOST}:{port}"
+    command = [sys.executable, "-m", "mlflow", "server", "--backend-store-uri",
+               f"sqlite:///{db.resolve()}", "--artifacts-destination",
+               str((db.parent / ARTIFACTS).resolve()), "--host", HOST, "--port", str(port),
+               "--workers", "1"]
+    server = subprocess.Popen(command, start_new_session=True)
+    try:
+        _wait_until_healthy(base, server)
+        print(f"MLflow UI: {runs_url(base, experiment_id(db, experiment))}  (Ctrl-C stops it)",
+              flush=True)
+        return server.wait()
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        if server.poll() is None:
+            os.killpg(server.pid, signal.SIGTERM)  # the server's gunicorn/uvicorn workers too
+            server.wait()
+
+
+@exit_on_input_error
+@interruptible()
+def main(argv: list[str] | None = None) -> int:
+    """Parse the arguments and serve; SIGINT and SIGTERM stop the server."""
+    parser = argparse.ArgumentParser(prog="python -m pipeline.ui", description=__doc__.split(
+        "\n", 1)[0])
+    parser.add_argument("--outputs", type=Path, default=None,
+                        help="the outputs folder holding mlflow.db (default: the project's)")
+    parser.add_argument("--experiment", default=None,
+                        help="the experiment to open (default: the config's tracking.experiment)")
+    parser.add_argument("--port", type=int, default=5000,
+                        help="the port on 127.0.0.1 (default: mlflow server's own, 5000)")
+    args = parser.parse_args(argv)
+    outputs = args.outputs or sqlite_path(default_store(PROJECT_ROOT)[0]).parent
+    experiment = args.experiment or compose().tracking.experiment
+    return serve(outputs, experiment, args.port)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,8 +1,10 @@
 """A job's Rerun recordings: one `.rrd` per job with every trial, one per trial.
 
 Each trial animates hand and pendulum in 3D and plots demonstrated, target, planned, estimated
-and actual theta and x on the `sim_time` timeline; the blueprint shows the robot beside the
-plots, one tab per trial.
+and actual theta and x on the `sim_time` timeline, with grey reference lines at upright and
+hanging (theta) and at the workspace limits (x); the blueprint shows the robot beside the plots,
+one tab per trial named by `trial_title`. Every file gets a fresh recording id, so two jobs of
+one config opened together stay two recordings; config digest and job name are properties.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 from pipeline import io
 from pipeline.config import job_name
 from pipeline.steps.layout import trials_that_ran
+from pipeline.tracking.names import trial_title
 from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
@@ -31,10 +34,39 @@ class _Geometry:
     rod_length_m: float = 0.31
     tip_radius_m: float = 0.02
     workspace_m: float = 0.5
+    # False for a model's own workspace (robot.path), which the summary does not state: the rail
+    # is drawn at the default length and no limit lines are drawn
+    workspace_known: bool = True
 
 
 SERIES_COLORS = {"demo": (0, 0, 0), "target": (44, 160, 44), "planned": (255, 127, 14),
                  "estimated": (148, 103, 189), "actual": (31, 119, 180)}
+REFERENCE_COLOR = (150, 150, 150)
+REFERENCE_WIDTH = 0.8
+PROPERTIES = "swingup"  # the recording-property group holding config digest and job name
+# the plots' time axis runs this fraction past the data: an empty strip that holds the legend
+LEGEND_ROOM = 0.3
+# the 3D view looks at the swing plane (x, z) face on, from -y, a little above the rail
+EYE = {"position": (0.0, -1.4, 0.25), "look_target": (0.0, 0.0, 0.05), "eye_up": (0.0, 0.0, 1.0)}
+
+
+@dataclass(frozen=True)
+class _Trial:
+    """One trial as the recording draws it: its summary entry, record and plan."""
+
+    entry: dict  # the summary's entry for it, at least {"trial": K}
+    record: object
+    plan: object
+    end_s: float  # the last time any of its plotted series reaches
+
+
+def _load_trial(job: Path, entry: dict, demo) -> _Trial:
+    """Trial entry["trial"]'s record and plan from its folder."""
+    folder = Path(job) / "trials" / str(entry["trial"])
+    record = io.load_record(folder / "record.npz")
+    plan = io.load_plan(folder / "plan.npz")
+    longest = max(len(plan.states), len(plan.target.states)) - 1
+    return _Trial(entry, record, plan, float(max(record.t[-1], demo.t[-1], longest * FRAME_DT)))
 
 
 def _geometry(config: dict) -> _Geometry:
@@ -47,6 +79,7 @@ def _geometry(config: dict) -> _Geometry:
         tip_radius_m=float(pendulum.get("tip_radius_m", default.tip_radius_m)),
         # null for a model's own workspace (robot.path): drawn at the default's
         workspace_m=float(hand.get("workspace_m") or default.workspace_m),
+        workspace_known=hand.get("workspace_m") is not None,
     )
 
 
@@ -60,14 +93,32 @@ def _series(rec, path: str, t: np.ndarray, values: np.ndarray, name: str) -> Non
                      columns=rr.Scalars.columns(scalars=np.asarray(values, float)))
 
 
-def _log_trial(rec, trial: int, job: Path, demo, geometry: _Geometry) -> None:
-    """Log trial `trial` under trial_K/: the robot in 3D and theta, x series on sim_time."""
+def _reference(rec, path: str, span: tuple[float, float], levels: list[float],
+               name: str) -> None:
+    """Grey horizontal lines at `levels` over the time `span`, all named `name`."""
     import rerun as rr
 
-    folder = Path(job) / "trials" / str(trial)
-    record = io.load_record(folder / "record.npz")
-    plan = io.load_plan(folder / "plan.npz")
-    root = f"trial_{trial}"
+    n = len(levels)
+    rec.log(path, rr.SeriesLines(colors=[REFERENCE_COLOR] * n, names=[name] * n,
+                                 widths=[REFERENCE_WIDTH] * n), static=True)
+    rec.send_columns(path, indexes=[rr.TimeColumn(TIMELINE, duration=np.asarray(span, float))],
+                     columns=rr.Scalars.columns(scalars=np.tile(np.asarray(levels, float), (2, 1))))
+
+
+def theta_levels(lo: float, hi: float) -> dict[str, list[float]]:
+    """Upright (even multiples of pi) and hanging (odd) levels: 0 and -pi, and any in [lo, hi]."""
+    # theta is unwrapped: a swing past upright or a fall the other way reaches 2*pi*k or pi*(2k+1)
+    ks = set(range(int(np.ceil(lo / np.pi)), int(np.floor(hi / np.pi)) + 1)) | {0, -1}
+    return {"upright": [k * np.pi for k in sorted(ks) if k % 2 == 0],
+            "hanging": [k * np.pi for k in sorted(ks) if k % 2 != 0]}
+
+
+def _log_trial(rec, trial: _Trial, demo, geometry: _Geometry) -> None:
+    """Log a trial under trial_K/: the robot in 3D and theta, x series on sim_time."""
+    import rerun as rr
+
+    record, plan = trial.record, trial.plan
+    root = f"trial_{trial.entry['trial']}"
     t = np.asarray(record.t, float)
     time_column = [rr.TimeColumn(TIMELINE, duration=t)]
     theta, x = record.true_states[:, THETA], record.true_states[:, X]
@@ -102,29 +153,50 @@ def _log_trial(rec, trial: int, job: Path, demo, geometry: _Geometry) -> None:
         _series(rec, f"{root}/{name}/estimated", t, record.estimated[:, index], "estimated")
         _series(rec, f"{root}/{name}/actual", t, record.true_states[:, index], "actual")
 
+    span = (0.0, trial.end_s)
+    plotted = np.concatenate([demo.states[:, THETA], plan.target.states[:, THETA],
+                              plan.states[:, THETA], record.estimated[:, THETA], theta])
+    for name, levels in theta_levels(plotted.min(), plotted.max()).items():
+        _reference(rec, f"{root}/theta/{name}", span, levels, name)
+    if geometry.workspace_known:
+        _reference(rec, f"{root}/x/workspace", span, [-w, w], "workspace")
 
-def _trial_view(trial: int):
-    """The blueprint of one trial: 3D robot beside theta and x plots."""
+
+def _trial_view(trial: _Trial):
+    """The blueprint of one trial: 3D robot beside theta and x plots, legends right of the data."""
     import rerun.blueprint as rrb
 
-    root = f"trial_{trial}"
+    root = f"trial_{trial.entry['trial']}"
+    title = trial_title(trial.entry)
+    shown = rrb.TimeRange(start=rrb.TimeRangeBoundary.absolute(seconds=0.0),
+                          end=rrb.TimeRangeBoundary.absolute(
+                              seconds=trial.end_s * (1.0 + LEGEND_ROOM)))
+
+    def plot(name: str, label: str):
+        """A time series view of trial_K/name with its legend in the empty strip."""
+        return rrb.TimeSeriesView(origin=f"{root}/{name}", name=label,
+                                  axis_x=rrb.TimeAxis(view_range=shown),
+                                  plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.RightTop))
+
     return rrb.Horizontal(
-        rrb.Spatial3DView(origin=f"{root}/robot", name=f"trial {trial}: robot"),
-        rrb.Vertical(rrb.TimeSeriesView(origin=f"{root}/theta", name="theta (rad)"),
-                     rrb.TimeSeriesView(origin=f"{root}/x", name="hand x (m)")),
-        name=f"trial {trial}",
+        rrb.Spatial3DView(origin=f"{root}/robot", name=f"{title}: robot",
+                          eye_controls=rrb.EyeControls3D(**EYE)),
+        rrb.Vertical(plot("theta", "theta (rad)"), plot("x", "hand x (m)")),
+        column_shares=[2, 3], name=title,
     )
 
 
-def _save_recording(path: Path, application: str, recording_id: str, name: str, blueprint,
-                    log) -> None:
-    """Write one .rrd atomically: stream into a temporary file, then rename over `path`."""
+def _save_recording(path: Path, application: str, name: str, properties: dict[str, str],
+                    blueprint, log) -> None:
+    """Write one .rrd atomically under a fresh recording id, `properties` as its properties."""
     import rerun as rr
 
     with io.atomic_output(Path(path)) as tmp:
-        rec = rr.RecordingStream(application, recording_id=recording_id)
+        # a fresh id per file: the viewer merges files of one id into one recording
+        rec = rr.RecordingStream(application, recording_id=uuid.uuid4())
         rec.save(str(tmp), default_blueprint=blueprint)
         rec.send_recording_name(name)
+        rec.send_property(PROPERTIES, rr.AnyValues(**properties))
         log(rec)
         rec.flush()
         rec.disconnect()
@@ -138,25 +210,33 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
     summary_path = job / "summary.json"
     summary = io.read_json(summary_path) if summary_path.exists() else {}
     config = summary.get("config", {})
-    digest = summary.get("config_digest") or uuid.uuid4().hex[:16]
     name = job_name(config) if config else job.name
+    properties = {"job": name, **{key: summary[key] for key in ("config_digest", "code_digest")
+                                  if summary.get(key)}}
     geometry = _geometry(config)
     demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
     ran = trials_that_ran(job, trials)
+    # a trial missing from the summary is titled by its number alone
+    entries = {k: {"trial": k} for k in ran} | {
+        e["trial"]: e for e in summary.get("trials", []) if e.get("trial") in ran}
+    loaded = [_load_trial(job, entries[k], demo) for k in ran]
 
-    for k in ran:
-        _save_recording(job / "trials" / str(k) / "trial.rrd", application, f"{digest}-trial{k}",
-                        f"{name} trial {k}", rrb.Blueprint(_trial_view(k)),
-                        lambda rec, k=k: _log_trial(rec, k, job, demo, geometry))
+    for trial in loaded:
+        k = trial.entry["trial"]
+        _save_recording(job / "trials" / str(k) / "trial.rrd", application,
+                        f"{name} {trial_title(trial.entry)}", {**properties, "trial": str(k)},
+                        rrb.Blueprint(_trial_view(trial)),
+                        lambda rec, trial=trial: _log_trial(rec, trial, demo, geometry))
 
     def log_all(rec) -> None:
         """Every trial into the job's recording."""
-        for k in ran:
-            _log_trial(rec, k, job, demo, geometry)
+        for trial in loaded:
+            _log_trial(rec, trial, demo, geometry)
 
     path = job / "swingup.rrd"
-    views = [_trial_view(k) for k in ran]
-    blueprint = rrb.Blueprint(rrb.Tabs(*views)) if views else None
-    _save_recording(path, application, digest, name, blueprint, log_all)
+    views = [_trial_view(trial) for trial in loaded]
+    # the last trial opens first: the one the job ended on
+    blueprint = rrb.Blueprint(rrb.Tabs(*views, active_tab=len(views) - 1)) if views else None
+    _save_recording(path, application, name, properties, blueprint, log_all)
     return path
 

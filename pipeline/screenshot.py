@@ -4,8 +4,8 @@ Chromium is driven over its DevTools pipe (`--remote-debugging-pipe`, null-termi
 file descriptors 3 and 4), so the page is shot after `wait_s` seconds of real time: the
 `--screenshot` switch shoots when *virtual* time runs out, before the Rerun viewer's
 WebAssembly has compiled. Every process started here runs in its own process group and is
-killed with it. `python -m pipeline.screenshot outputs/swingup.rrd docs/rerun.png` shoots a
-recording.
+killed with it. `python -m pipeline.screenshot outputs/swingup.rrd docs/rerun.png --colors 256`
+shoots a recording.
 """
 
 from __future__ import annotations
@@ -215,6 +215,16 @@ def rerun_viewer(rrd: Path, path: Path, wait_s: float = 15.0, settle_s: float = 
         return screenshot(url, path, wait_s, webgl=True, settle_s=settle_s)
 
 
+def shrink(path: Path, colors: int = 256) -> Path:
+    """Rewrite the PNG `path` with a palette of `colors` (a UI shot keeps its look, ~1/3 size)."""
+    from PIL import Image  # Pillow comes with matplotlib; only shrinking needs it
+
+    with Image.open(path) as image:
+        small = image.convert("RGB").quantize(colors=colors, method=Image.Quantize.MEDIANCUT)
+    small.save(path, optimize=True)
+    return Path(path)
+
+
 def main() -> None:
     """Command line: screenshot an .rrd in the Rerun viewer."""
     parser = argparse.ArgumentParser(description=main.__doc__)
@@ -223,8 +233,11 @@ def main() -> None:
     parser.add_argument("--wait", type=float, default=15.0, help="seconds before the first shot")
     parser.add_argument("--settle", type=float, default=90.0,
                         help="at most this many more seconds for the viewer to stop changing")
+    parser.add_argument("--colors", type=int, default=0,
+                        help="shrink the PNG to a palette of this many colours (0: keep)")
     args = parser.parse_args()
-    print(rerun_viewer(args.rrd, args.png, args.wait, args.settle))
+    path = rerun_viewer(args.rrd, args.png, args.wait, args.settle)
+    print(shrink(path, args.colors) if args.colors else path)
 
 
 if __name__ == "__main__":

@@ -35,6 +35,7 @@ def test_trial_title_names_number_kind_and_outcome():
 def test_theta_levels_add_every_upright_and_hanging_the_data_reaches():
     """0 and -pi always; theta is unwrapped, so a swing past them adds 2*pi*k and pi*(2k+1)."""
     assert theta_levels(-4.6, 0.07) == {"upright": [0.0], "hanging": [-math.pi]}
+    assert theta_levels(-2.0, -1.0) == {"upright": [0.0], "hanging": [-math.pi]}
     wide = theta_levels(-6.5, 3.3)
     assert wide["upright"] == pytest.approx([-2 * math.pi, 0.0])
     assert wide["hanging"] == pytest.approx([-math.pi, math.pi])

@@ -47,7 +47,7 @@ PROPERTIES = "swingup"  # the recording-property group holding config digest and
 # the plots' time axis runs this fraction past the data: an empty strip that holds the legend
 LEGEND_ROOM = 0.3
 # the 3D view looks at the swing plane (x, z) face on, from -y, a little above the rail
-EYE = {"position": (0.0, -1.4, 0.25), "look_target": (0.0, 0.0, 0.05), "eye_up": (0.0, 0.0, 1.0)}
+EYE = {"position": (0.0, -1.7, 0.3), "look_target": (0.0, 0.0, 0.05), "eye_up": (0.0, 0.0, 1.0)}
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,7 @@ def test_runs_are_named_stepped_timed_described_and_open_in_the_runs_view(finish
     assert experiment.tags["mlflow.experimentKind"] == "custom_model_development"
     (parent,) = parents
     names = sorted(r.info.run_name for r in children)
-    assert names == sorted(f"trial {t['trial']} · {t['kind']} · {t['outcome'].replace('_', ' ')}"
+    assert names == sorted(f"trial {t['trial']} · {t['kind']} · {t['outcome']}"
                            for t in summary["trials"])
     assert "trial 2 · planned · success" in names
     client = MlflowClient(tracking_uri=uri)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from pipeline.config import job_name
-from pipeline.tracking.names import outcome_words, trial_title
+from pipeline.tracking.names import trial_title
 
 HEIGHT_SCALE = "0 hanging, 1 upright"
 JOB_RRD, TRIAL_RRD = "swingup.rrd", "trial.rrd"
@@ -33,7 +33,7 @@ def job_description(summary: dict, job_dir: Path, recorded: bool, timed: bool) -
     """The parent run's description: the verdict, each trial in a line, the recording, times."""
     lines = [f"**{_verdict(summary)}**: {job_name(summary['config'])}.", "",
              "| trial | kind | outcome | highest point |", "|---|---|---|---|"]
-    lines += [f"| {t['trial']} | {t['kind']} | {outcome_words(t['outcome'])} | "
+    lines += [f"| {t['trial']} | {t['kind']} | {t['outcome']} | "
               f"{t['max_height']:.2f} |" for t in summary["trials"]]
     if recorded:
         lines += ["", _open_line(Path(job_dir) / JOB_RRD, "every trial (a tab each)")]

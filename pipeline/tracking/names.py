@@ -1,16 +1,11 @@
-"""How a trial is named where people look at it: MLflow run names and Rerun tab names."""
+"""Display names of a job's trials, shared by the Rerun tabs and the MLflow runs."""
 
 from __future__ import annotations
 
-SEPARATOR = " · "
-
-
-def outcome_words(outcome: str) -> str:
-    """A trial's outcome as words ('workspace_hit' becomes 'workspace hit')."""
-    return str(outcome).replace("_", " ")
-
 
 def trial_title(trial: dict) -> str:
-    """'trial 2 · planned · success': the trial's number, kind and outcome."""
-    return SEPARATOR.join([f"trial {trial['trial']}", str(trial["kind"]),
-                           outcome_words(trial["outcome"])])
+    """A trial's name from its summary entry, e.g. 'trial 2 · planned · success'."""
+    # kind and outcome are left out when absent (a trial not yet evaluated), never guessed
+    words = [f"trial {trial['trial']}"]
+    words += [str(trial[key]) for key in ("kind", "outcome") if trial.get(key)]
+    return " · ".join(words)

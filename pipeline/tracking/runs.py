@@ -23,7 +23,7 @@ from pipeline.pause import pause_point
 from pipeline.project import project_commit
 from pipeline.steps.sequence import TIMINGS
 from pipeline.tracking.description import job_description, trial_description
-from pipeline.tracking.names import outcome_words, trial_title
+from pipeline.tracking.names import trial_title
 from pipeline.tracking.params import flatten, nonempty, trial_metrics
 from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
 
@@ -134,7 +134,7 @@ def _job_metrics(summary: dict) -> list[tuple[str, float, int]]:
 def _trial_tags(trial: dict, tags: dict[str, str]) -> dict[str, str]:
     """A trial run's tags: the job's choices too, so the UI groups nested runs by them."""
     return nonempty({**{key: tags[key] for key in CHOICE_TAGS},
-                     "outcome": outcome_words(trial["outcome"]), "kind": trial["kind"],
+                     "outcome": trial["outcome"], "kind": trial["kind"],
                      "trial": trial["trial"], "stall_reasons": trial.get("stall_reasons"),
                      "searched": trial.get("searched"), "chosen": trial.get("chosen")})
 

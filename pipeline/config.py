@@ -498,6 +498,16 @@ def compose_raw(name: str, overrides: list[str] | None = None) -> Any:
         raise InputError(f"config: {str(error).splitlines()[0]}") from None
 
 
+def group_options(group: str) -> list[str]:
+    """The options of config group `group` (e.g. `hydra/launcher`) in conf/ and Hydra's plugins;
+    [] for a group that does not exist."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    with initialize_config_dir(str(PROJECT_ROOT / "conf"), version_base="1.3"):
+        return sorted(GlobalHydra.instance().config_loader().get_group_options(group))
+
+
 def job_name(config: dict[str, Any]) -> str:
     """A job's name from its choices, e.g. parametric-one_pump-delta_theta-default-seed0.
 

@@ -18,7 +18,7 @@ from hydra.errors import HydraException
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from pipeline.config import compose, validate
+from pipeline.config import compose, group_options, validate
 from pipeline.errors import Interrupted, exit_on_input_error, exit_on_interrupt
 from pipeline.job import run_job
 from pipeline.steps.demonstrate import check_user_files
@@ -85,11 +85,14 @@ def preflight(argv: list[str]) -> None:
     Hydra itself reports an unknown group option or key on several lines with exit status 1,
     after creating job folders; here it is one line naming the override, status 2, nothing
     written. A demonstration file an override names is checked for its format too (the checks
-    that need the rest of the config run in the job). Overrides of Hydra's own settings
-    (hydra.*, hydra/...) are left to Hydra.
+    that need the rest of the config run in the job). Of Hydra's own settings only the choice
+    of an option of a Hydra group is checked (`hydra/launcher=NAME` against the launchers that
+    exist); the rest (hydra.*) is left to Hydra.
     """
-    given = [a for a in argv if "=" in a and not a.startswith("-")
-             and not a.lstrip("+~").startswith("hydra")]
+    assignments = [a for a in argv if "=" in a and not a.startswith("-")]
+    own = [a for a in assignments if a.lstrip("+~").startswith("hydra")]
+    check_hydra_choices([a for a in own if a.lstrip("+~").startswith("hydra/")])
+    given = [a for a in assignments if a not in own]
     try:
         overrides = OverridesParser.create().parse_overrides(given)
     except HydraException as error:
@@ -115,6 +118,29 @@ def preflight(argv: list[str]) -> None:
             check_user_files(compose(composed))
         except InputError as error:
             raise InputError(f"{error} (from {origin})") from None
+
+
+def check_hydra_choices(given: list[str]) -> None:
+    """Each option chosen for a Hydra group (`hydra/launcher=slurm`, swept values too) exists.
+
+    Hydra reports a missing one on a dozen lines with exit status 1; a group that does not
+    exist at all is left to Hydra.
+    """
+    try:
+        overrides = OverridesParser.create().parse_overrides(given)
+    except HydraException as error:
+        raise InputError(f"config override: {str(error).splitlines()[0]}") from None
+    for override in overrides:
+        if override.is_delete():
+            continue
+        group = override.get_key_element().lstrip("+~").split("@", 1)[0]
+        options = group_options(group)
+        values = (list(override.sweep_string_iterator()) if override.is_sweep_override()
+                  else [override.get_value_element_as_str()])
+        missing = [v for v in values if v not in options]
+        if options and missing:
+            raise InputError(f"config override {override.input_line!r}: {group} has no option "
+                             f"{missing[0]!r}; the options are {', '.join(options)}")
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@
 # shows). Both models, pure model-based learning and both task-level strategies, seeds 0-9.
 # See conf/sweep/paper.yaml for the report over both sweeps.
 defaults:
-  - override /hydra/launcher: joblib
+  - override /hydra/launcher: cores  # joblib, one worker per core
 
 hydra:
   sweep:
@@ -17,5 +17,3 @@ hydra:
       model: parametric,nonparametric
       adjust: none,delta_theta,c
       seed: range(10)
-  launcher:
-    n_jobs: -1

@@ -10,7 +10,7 @@
 #
 # Any setting can still be overridden or narrowed on the command line, e.g. `seed=0,1`.
 defaults:
-  - override /hydra/launcher: joblib
+  - override /hydra/launcher: cores  # joblib, one worker per core
 
 hydra:
   sweep:
@@ -21,5 +21,3 @@ hydra:
       model: parametric,nonparametric
       adjust: none,delta_theta,c
       seed: range(10)
-  launcher:
-    n_jobs: -1

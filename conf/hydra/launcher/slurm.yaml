@@ -1,5 +1,5 @@
 # Slurm through hydra-submitit-launcher (`pip install -e '.[slurm]'`): one array task per job
-# (docs/tracking.md).
+# (docs/scale-out.md).
 #   python -m pipeline.run -m hydra/launcher=slurm hydra.launcher.partition=cpu seed=0,1,2
 # Needs a shared file system for the sweep folder and an MLflow server (`tracking.uri=http://...`):
 # SQLite on a network file system is not safe for many writers.

@@ -5,7 +5,8 @@ file descriptors 3 and 4), so the page is shot after `wait_s` seconds of real ti
 `--screenshot` switch shoots when *virtual* time runs out, before the Rerun viewer's
 WebAssembly has compiled. Every process started here runs in its own process group and is
 killed with it. `python -m pipeline.screenshot outputs/swingup.rrd docs/rerun.png --colors 256`
-shoots a recording.
+shoots a recording; `python -m pipeline.screenshot URL docs/mlflow-runs.png --colors 256` the
+runs view at the URL `make ui` prints.
 """
 
 from __future__ import annotations
@@ -110,11 +111,14 @@ class _DevTools:
 
 
 def screenshot(url: str, path: Path, wait_s: float, webgl: bool = False,
-               size: tuple[int, int] = SIZE, settle_s: float = 0.0) -> Path:
+               size: tuple[int, int] = SIZE, settle_s: float = 0.0,
+               scripts: tuple[str, ...] = ()) -> Path:
     """Save a PNG of `url` as headless Chromium shows it `wait_s` s after opening it.
 
-    With `settle_s`, it then shoots every POLL_S seconds until two shots are the same (a page
-    still loading data changes between them), for at most `settle_s` more seconds.
+    `scripts` are JavaScript run in the page one after another, each after `wait_s` more
+    seconds (clicks that open a view, say). With `settle_s`, it then shoots every POLL_S
+    seconds until two shots are the same (a page still loading data changes between them), for
+    at most `settle_s` more seconds.
     """
     path = Path(path)
     to_read, to_write = (_high_fd(fd) for fd in os.pipe())
@@ -145,6 +149,9 @@ def screenshot(url: str, path: Path, wait_s: float, webgl: bool = False,
                     "mobile": False}, session)
                 devtools.call("Page.navigate", {"url": url}, session)
                 time.sleep(wait_s)
+                for script in scripts:
+                    devtools.call("Runtime.evaluate", {"expression": script}, session)
+                    time.sleep(wait_s)
                 shot = _settled_shot(devtools, session, settle_s)
                 _close(devtools, browser)
         finally:
@@ -215,6 +222,40 @@ def rerun_viewer(rrd: Path, path: Path, wait_s: float = 15.0, settle_s: float = 
         return screenshot(url, path, wait_s, webgl=True, settle_s=settle_s)
 
 
+# The MLflow runs view as the docs show it, set up by clicks as a person would make them: the
+# assistant panel closed; a few metric columns in, three attribute columns out; every job's
+# nested trial runs expanded; the run-name column wide enough for the trial names.
+_PICK = ("(names => names.map(n => {{ const e = Array.from(document.querySelectorAll('*')).find("
+         "e => e.childElementCount == 0 && (e.innerText || '').trim() == n && e.closest("
+         "'[data-radix-popper-content-wrapper]')); if (e) e.click(); return !!e; }}))({names})")
+MLFLOW_RUNS_SCRIPTS = (
+    "document.querySelector('button[aria-label=Close]')?.click();"
+    "document.querySelector('button[data-testid=column-selection-dropdown]').click();",
+    _PICK.format(names=json.dumps(["Dataset", "Source", "Models", "max_height", "cost",
+                                   "trials_to_success", "success"])),
+    "document.dispatchEvent(new KeyboardEvent('keydown', {key: 'Escape', bubbles: true}));"
+    "document.body.click();"
+    "document.querySelectorAll('button[data-component-id*=runnamecellrenderer]')"
+    ".forEach(b => b.click());",
+    "(() => { const cell = Array.from(document.querySelectorAll('.ag-header-cell')).find("
+    "c => (c.innerText || '').trim() == 'Run Name');"
+    "const handle = cell.querySelector('.ag-header-cell-resize');"
+    "const box = handle.getBoundingClientRect();"
+    "const at = {bubbles: true, clientX: box.left + box.width / 2,"
+    " clientY: box.top + box.height / 2, button: 0, buttons: 1};"
+    "handle.dispatchEvent(new MouseEvent('mousedown', at));"
+    "for (let i = 1; i <= 10; i++) document.dispatchEvent("
+    "new MouseEvent('mousemove', {...at, clientX: at.clientX + 16 * i}));"
+    "document.dispatchEvent(new MouseEvent('mouseup', {...at, clientX: at.clientX + 160})); })()",
+)
+
+
+def mlflow_runs_view(url: str, path: Path, wait_s: float = 8.0) -> Path:
+    """Screenshot the MLflow UI's runs view at `url` with its trials expanded and metric
+    columns shown (MLFLOW_RUNS_SCRIPTS) into the PNG `path`."""
+    return screenshot(url, path, wait_s, scripts=MLFLOW_RUNS_SCRIPTS, settle_s=30.0)
+
+
 def shrink(path: Path, colors: int = 256) -> Path:
     """Rewrite the PNG `path` with a palette of `colors` (a UI shot keeps its look, ~1/3 size)."""
     from PIL import Image  # Pillow comes with matplotlib; only shrinking needs it
@@ -226,9 +267,9 @@ def shrink(path: Path, colors: int = 256) -> Path:
 
 
 def main() -> None:
-    """Command line: screenshot an .rrd in the Rerun viewer."""
+    """Command line: screenshot an .rrd in the Rerun viewer, or an MLflow UI's runs view."""
     parser = argparse.ArgumentParser(description=main.__doc__)
-    parser.add_argument("rrd", type=Path)
+    parser.add_argument("source", help="an .rrd file, or the URL `make ui` prints")
     parser.add_argument("png", type=Path)
     parser.add_argument("--wait", type=float, default=15.0, help="seconds before the first shot")
     parser.add_argument("--settle", type=float, default=90.0,
@@ -236,7 +277,10 @@ def main() -> None:
     parser.add_argument("--colors", type=int, default=0,
                         help="shrink the PNG to a palette of this many colours (0: keep)")
     args = parser.parse_args()
-    path = rerun_viewer(args.rrd, args.png, args.wait, args.settle)
+    if args.source.startswith(("http://", "https://")):
+        path = mlflow_runs_view(args.source, args.png, min(args.wait, 8.0))
+    else:
+        path = rerun_viewer(Path(args.source), args.png, args.wait, args.settle)
     print(shrink(path, args.colors) if args.colors else path)
 
 

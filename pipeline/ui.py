@@ -32,6 +32,7 @@ from stages.vocabulary import InputError
 ARTIFACTS = "mlartifacts"  # the artifact folder beside the store (pipeline.tracking.store)
 HOST = "127.0.0.1"  # the UI is for this machine's user; a shared server is `mlflow server`
 START_TIMEOUT_S = 120.0  # the server answers in about 12 s on a 2-core machine
+STOP_WAIT_S = 10.0  # a server with no open connection ends in about a second
 
 
 def moved(location: str, artifacts: Path) -> str | None:
@@ -136,9 +137,20 @@ def serve(outputs: Path, experiment: str, port: int) -> int:
     except KeyboardInterrupt:
         return 0
     finally:
-        if server.poll() is None:
-            os.killpg(server.pid, signal.SIGTERM)  # the server's gunicorn/uvicorn workers too
-            server.wait()
+        _stop(server)
+
+
+def _stop(server: subprocess.Popen) -> None:
+    """End the server's whole process group (its uvicorn workers too): SIGTERM, then SIGKILL
+    if it has not ended in STOP_WAIT_S (uvicorn may wait on a browser's open connection)."""
+    if server.poll() is not None:
+        return
+    os.killpg(server.pid, signal.SIGTERM)
+    try:
+        server.wait(timeout=STOP_WAIT_S)
+    except subprocess.TimeoutExpired:
+        os.killpg(server.pid, signal.SIGKILL)
+        server.wait()
 
 
 @exit_on_input_error

@@ -138,6 +138,8 @@ def test_ui_serves_a_copied_outputs_folder_with_its_artifacts(finished, tmp_path
             ui.terminate()
             ui.wait(timeout=60)
         assert ui.returncode == 0
+        with pytest.raises(OSError):  # the server went with the command
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/health", timeout=5)
         assert relocate(copy / "mlflow.db") == 0  # already pointing at the copy
     finally:
         aside.rename(finished)

@@ -199,15 +199,13 @@ def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
     return path
 
 
-def _cell(value) -> str:
-    """A CSV cell: numbers at full precision, booleans as 0/1, None as empty."""
+def _cell(value: object) -> str:
+    """A CSV cell: numbers as `io.printed` gives them, booleans as 0/1, None as empty."""
     if value is None:
         return ""
     if isinstance(value, bool):
         return str(int(value))
-    if isinstance(value, float):
-        return format(value, ".10g")
-    return str(value)
+    return str(io.printed(value))
 
 
 def _csv(header: list[str], rows: list[list]) -> str:
@@ -238,7 +236,7 @@ def write_plot_data(job: Path, trials: list[int]) -> None:
         values = [np.interp(grid, t, states[:, index]) for t, states in series.values()]
         table = np.column_stack([grid, *values])
         lines = [",".join(["t", *series])]
-        lines += [",".join(f"{v:.6f}" for v in row) for row in table]
+        lines += [",".join(io.printed_fixed(v) for v in row) for row in table]
         io.write_text(job / "plots" / f"{name}.csv", "\n".join(lines) + "\n")
 
 

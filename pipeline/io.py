@@ -99,6 +99,25 @@ def write_text(path: Path, text: str) -> None:
     write_bytes(path, text.encode())
 
 
+# The DVC metrics and plot files are committed to git, and results differ in their last bits
+# between CPUs, so those files print numbers to this precision: `make repro` elsewhere keeps
+# the tree clean.
+PRINTED_DIGITS = 6
+
+
+def printed(value: Any) -> Any:
+    """A finite float to PRINTED_DIGITS significant digits (-0.0 as 0.0); others unchanged."""
+    if isinstance(value, float) and np.isfinite(value):
+        return float(f"{value:.{PRINTED_DIGITS}g}") + 0.0
+    return value
+
+
+def printed_fixed(value: float) -> str:
+    """A sample of a time series to PRINTED_DIGITS decimals (its values cross zero, where
+    significant digits would print noise), -0 as 0."""
+    return f"{round(float(value), PRINTED_DIGITS) + 0.0:.{PRINTED_DIGITS}f}"
+
+
 def write_json(path: Path, value: Any) -> None:
     """Atomically write JSON (NaN becomes null)."""
     write_text(path, json.dumps(_jsonable(value), indent=2, sort_keys=False) + "\n")

@@ -52,7 +52,8 @@ def learner_entry(folder: Path, k: int) -> dict:
 
 
 def summarize(config: Config, job: Path, n_trials: int) -> dict:
-    """summary.json and the DVC metrics file of a job from its trial folders."""
+    """summary.json and the DVC metrics file of a job from its trial folders (the metrics
+    rounded as `io.printed` gives them: the file is committed)."""
     trials = [trial_summary(job, k) for k in trials_that_ran(job, list(range(1, n_trials + 1)))]
     success = next((t["trial"] for t in trials if t["success"]), None)
     summary = {
@@ -63,12 +64,13 @@ def summarize(config: Config, job: Path, n_trials: int) -> dict:
     job = Path(job)
     io.write_json(job / "summary.json", summary)
     last = trials[-1] if trials else {}
-    io.write_json(job / "metrics.json", {
+    metrics = {
         "success": summary["success"], "trials_to_success": success,
         "trials_run": len(trials), "final_max_height": last.get("max_height"),
         "final_alpha1": last.get("alpha1"), "final_alpha2": last.get("alpha2"),
         "final_delta_theta": last.get("delta_theta"), "final_c": last.get("c"),
         "final_terminal_velocity": last.get("terminal_velocity"),
         "imitation_max_height": trials[0]["max_height"] if trials else None,
-    })
+    }
+    io.write_json(job / "metrics.json", {name: io.printed(v) for name, v in metrics.items()})
     return summary

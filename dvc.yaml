@@ -5,8 +5,8 @@
 # model=...` recomposes it).
 # The report's outputs are not cached, so the run-cache never restores it without running it
 # (MLflow logging and the Rerun recording are never skipped); outputs/swingup.rrd is no output,
-# since its bytes differ from run to run. The metrics and the plots' CSV files are committed to
-# git, so `dvc exp show`, `dvc exp diff` and `dvc plots diff` compare experiments.
+# since its bytes differ from run to run. The metrics and plot files are committed to git, so
+# `dvc exp show`, `dvc exp diff` and `dvc plots diff` compare experiments.
 vars:
 - trial_chain:
     '1':

@@ -52,5 +52,7 @@ params: setup
 	$(BIN)/python -m pipeline.dvc_stages params
 	$(BIN)/python -m pipeline.dvcfile
 
+# Ignored outputs only: the committed metrics and plot data stay (make repro rewrites them).
 clean:
-	rm -rf outputs/* .dvc/tmp .dvc/cache
+	git clean -qfdX outputs
+	rm -rf .dvc/tmp .dvc/cache

@@ -45,6 +45,7 @@ def _runs(uri: str) -> tuple[object, list, list]:
     return experiment, parents, [r for r in runs if r not in parents]
 
 
+@pytest.mark.slow
 def test_runs_are_named_stepped_timed_described_and_open_in_the_runs_view(finished):
     """Trial runs named by number, kind and outcome; metrics at step = trial; real times;
     no empty tags; descriptions that say how to open the recording; the ML runs view."""
@@ -110,6 +111,7 @@ def _serve(outputs: Path, port: int) -> tuple[subprocess.Popen, str]:
     return ui, printed[-1].split()[2]
 
 
+@pytest.mark.slow
 def test_ui_serves_a_copied_outputs_folder_with_its_artifacts(finished, tmp_path):
     """Copy outputs/ elsewhere and put the original out of reach, then start the UI command on
     the copy: a nested run's PNG and .rrd come over HTTP, the same bytes as the copy's."""

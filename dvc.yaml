@@ -29,6 +29,7 @@ stages:
     cmd: python -m pipeline.dvc_stages demonstrate
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
@@ -39,6 +40,7 @@ stages:
     - pipeline/project.py
     - pipeline/settings.py
     - pipeline/steps
+    - pipeline/video_demo.py
     - stages
     params:
     - seed
@@ -46,6 +48,11 @@ stages:
     - demo.path
     - demo.balance_path
     - demo.demonstrator
+    - demo.video
+    - smoothing.swing
+    - demo.length_m
+    - demo.rescale
+    - demo.rescale_to_m
     - robot
     outs:
     - outputs/demo
@@ -53,6 +60,7 @@ stages:
     cmd: python -m pipeline.dvc_stages ingest
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
@@ -83,6 +91,7 @@ stages:
       cmd: python -m pipeline.dvc_stages trial ${key}
       deps:
       - pipeline/__init__.py
+      - pipeline/colors.py
       - pipeline/config.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
@@ -117,6 +126,7 @@ stages:
     cmd: python -m pipeline.dvc_report
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_report.py
     - pipeline/dvc_stages.py

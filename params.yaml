@@ -55,6 +55,19 @@ demo:
     angle_noise_rad: 0.01
     position_noise_m: 0.003
     pump_accel_m_s2: null
+  video:
+    path: null
+    hand_color: '#2ca02c'
+    tip_color: '#ff7f0e'
+    marker_distance_m: 0.18
+    start_s: null
+    end_s: null
+    hue_tolerance_deg: 12.0
+    min_saturation: 0.35
+    min_value: 0.25
+    min_area_px: 20
+    max_lost_fraction: 0.1
+    max_distance_variation: 0.15
 model:
   kind: parametric
   angle_at: mid_frame

@@ -3,6 +3,7 @@
 defaults:
   - robot: default
   - demo: one_pump
+  - demo/video: default
   - model: parametric
   - planner: default
   - adjust: delta_theta

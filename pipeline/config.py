@@ -22,6 +22,7 @@ import yaml
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from pipeline.colors import parse_color
 from pipeline.project import PROJECT_ROOT
 from stages.bounds import NON_NEGATIVE, POSITIVE, SHARE, Bound, at_least, bounded
 from stages.options import (
@@ -39,6 +40,7 @@ from stages.robot import RobotSettings
 from stages.vocabulary import SLOWEST_C, InputError
 
 POSITIVE_OR_INF = bounded(Bound(0.0, low_open=True, infinite_allowed=True))
+FRACTION = bounded(Bound(0.0, 1.0))  # [0, 1]
 
 
 @dataclass
@@ -59,6 +61,25 @@ class DemonstratorConfig:
 
 
 @dataclass
+class VideoConfig:
+    """A demonstration tracked from a video (`stages.ingest.video`)."""
+
+    path: str | None
+    # "#rrggbb" or [r, g, b]: OmegaConf has no union of str and list, so checked by hand
+    hand_color: Any
+    tip_color: Any
+    marker_distance_m: float = field(metadata=POSITIVE)
+    start_s: float | None = field(metadata=NON_NEGATIVE)
+    end_s: float | None = field(metadata=POSITIVE)
+    hue_tolerance_deg: float = field(metadata=bounded(Bound(0.0, 90.0, low_open=True)))
+    min_saturation: float = field(metadata=FRACTION)
+    min_value: float = field(metadata=FRACTION)
+    min_area_px: int = field(metadata=at_least(1))
+    max_lost_fraction: float = field(metadata=FRACTION)
+    max_distance_variation: float = field(metadata=POSITIVE)
+
+
+@dataclass
 class DemoConfig:
     """The demonstration: a user's recordings, or the synthetic demonstrator's."""
 
@@ -70,6 +91,7 @@ class DemoConfig:
     rescale: bool  # Froude-rescale the swing-up to another pendulum (§7)
     rescale_to_m: float | None = field(metadata=POSITIVE)  # that pendulum; null: the robot's
     demonstrator: DemonstratorConfig
+    video: VideoConfig
 
 
 @dataclass
@@ -341,9 +363,10 @@ def _experiment_relations(config: Config, node: str = "") -> None:
         if getattr(robot.hand, name) is None and not robot.path:
             _refuse(f"robot.hand.{name}", None,
                     "a value > 0 (null, the model's own, needs a model file robot.path)")
-    if demo.rescale and demo.path and demo.length_m is None:
-        _refuse("demo.length_m", None, "the length [m] of the pendulum in demo.path to rescale "
-                "its swing-up (demo.rescale)")
+    if demo.rescale and (demo.path or demo.video.path) and demo.length_m is None:
+        _refuse("demo.length_m", None, "the length [m] of the pendulum in demo.path or "
+                "demo.video.path to rescale its swing-up (demo.rescale)")
+    _video_relations(demo)
     if [name for name in lwr.required if name not in lwr.inputs]:
         _refuse("model.lwr.required", plain(lwr.required), f"inputs of model.lwr.inputs "
                 f"({', '.join(plain(lwr.inputs))})")
@@ -367,6 +390,22 @@ def _experiment_relations(config: Config, node: str = "") -> None:
     for parameter, search in adjust.candidates.items():
         _check_search(f"adjust.candidates.{parameter}", parameter, search.initial)
     _tracking_relations(config.tracking, "tracking")
+
+
+def _video_relations(demo: DemoConfig) -> None:
+    """A video or a CSV swing-up, not both; marker colours in one of their two forms; a trim
+    that keeps something."""
+    video = demo.video
+    if video.path and demo.path:
+        _refuse("demo.video.path", video.path, f"null when demo.path is given ({demo.path}): "
+                "one swing-up, from a CSV or a video")
+    for name in ("hand_color", "tip_color"):
+        if parse_color(getattr(video, name)) is None:
+            _refuse(f"demo.video.{name}", plain(getattr(video, name)),
+                    "a colour '#rrggbb' or [r, g, b] with 0-255 integers")
+    if video.start_s is not None and video.end_s is not None and video.end_s <= video.start_s:
+        _refuse("demo.video.end_s", video.end_s, f"a time after demo.video.start_s "
+                f"({video.start_s})")
 
 
 def _tracking_relations(tracking: TrackingConfig, node: str = "") -> None:

@@ -4,7 +4,11 @@ The stages are `pipeline.dvc_stages.STAGES`, the steps of `pipeline.steps.sequen
 order: `demonstrate`, `ingest`, and a stage of one trial's four steps unrolled over
 `UNROLLED_TRIALS` trials with `foreach`; a stage's `deps` are the files it reads and the
 project modules its entry point imports, found by reading their imports (`code_deps`), so they
-cannot drift from the code. A test keeps the committed dvc.yaml equal to what this writes.
+cannot drift from the code. The user's files params.yaml names (`demo.path`,
+`demo.balance_path`, `demo.video.path`) are deps of `demonstrate`: after setting one, `make
+params` writes them in (`dvc exp run -S demo.video.path=...` re-runs the stage on the changed
+path, but only a dep sees the file change). A test keeps the committed dvc.yaml equal to what
+this writes.
 """
 
 from __future__ import annotations
@@ -17,9 +21,10 @@ from typing import Any
 import yaml
 
 from pipeline import io
-from pipeline.dvc_stages import OUTPUTS, STAGES, TRIAL, UNROLLED_TRIALS
-from pipeline.project import PROJECT_ROOT
-from pipeline.steps.sequence import PREVIOUS, THIS, Step
+from pipeline.config import Config, load_params
+from pipeline.dvc_stages import OUTPUTS, PARAMS, STAGES, TRIAL, UNROLLED_TRIALS
+from pipeline.project import PROJECT_ROOT, user_path
+from pipeline.steps.sequence import DEMONSTRATE, PREVIOUS, THIS, Step
 
 PACKAGES = ("pipeline", "stages")  # the project's own code
 STAGE_ENTRY, REPORT_ENTRY = "pipeline.dvc_stages", "pipeline.dvc_report"
@@ -117,15 +122,26 @@ def covering(params: Iterable[str]) -> list[str]:
     return [p for p in unique if not any(p.startswith(f"{q}.") for q in unique)]
 
 
+def user_files(config: Config) -> list[str]:
+    """The user's files the config names (recordings, a video), as dvc.yaml paths: relative
+    to the project root where inside it."""
+    named = (config.demo.path, config.demo.balance_path, config.demo.video.path)
+    paths = [user_path(p) for p in named if p]
+    return [(p.relative_to(PROJECT_ROOT) if p.is_relative_to(PROJECT_ROOT) else p).as_posix()
+            for p in paths]
+
+
 def stage(name: str, steps: tuple[Step, ...], trial: bool) -> dict[str, Any]:
     """The dvc.yaml entry of a stage running `steps` in order: the files they read that no
-    earlier one of them writes, the params of each, the files they write."""
+    earlier one of them writes (the user's files params.yaml names for the first step), the
+    params of each, the files they write."""
     writes = list(dict.fromkeys(p for step in steps for p in step.writes))
     reads = [p for p in dict.fromkeys(p for step in steps for p in step.reads) if p not in writes]
     return {
         "cmd": f"python -m {STAGE_ENTRY} {name}" + (" ${key}" if trial else ""),
         "deps": code_deps(STAGE_ENTRY, *(step.module for step in steps))
-        + [data_path(p) for p in reads],
+        + [data_path(p) for p in reads]
+        + (user_files(load_params(PROJECT_ROOT / PARAMS)) if DEMONSTRATE in steps else []),
         "params": covering(p for step in steps for p in step.params),
         "outs": [data_path(p) for p in writes],
     }

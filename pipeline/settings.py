@@ -11,12 +11,13 @@ import dataclasses
 
 import numpy as np
 
+from pipeline.colors import parse_color
 from pipeline.config import Config, StateWeights, plain
 from pipeline.project import user_path
 
 # The stage packages load a module when a name of it is first used (lazy_loader): a step's
 # process imports the libraries of the settings it builds, not of every stage's.
-from stages import evaluate, execute, fit, plan
+from stages import evaluate, execute, fit, ingest, plan
 from stages.execute.world import build_world, pendulum_length
 from stages.robot import RobotSettings
 from stages.task import Eq6Weights
@@ -57,6 +58,24 @@ def demo_length_ratio(config: Config) -> float:
         return 1.0
     target = robot_pendulum_length(config) if d.rescale_to_m is None else d.rescale_to_m
     return target / demo_pendulum_length(config)
+
+
+def video(config: Config) -> ingest.VideoSettings:
+    """How the video of `demo.video.path` is tracked (colours validated with the config)."""
+    v = config.demo.video
+
+    def marker(value: object) -> ingest.MarkerColor:
+        """One marker's colour and what counts as its pixel."""
+        rgb = parse_color(value)
+        assert rgb is not None  # the config's validation refused any other value
+        return ingest.MarkerColor(rgb, v.hue_tolerance_deg, v.min_saturation, v.min_value,
+                           v.min_area_px)
+
+    return ingest.VideoSettings(hand=marker(v.hand_color), tip=marker(v.tip_color),
+                         marker_distance_m=v.marker_distance_m,
+                         max_lost_fraction=v.max_lost_fraction,
+                         max_distance_variation=v.max_distance_variation,
+                         start_s=v.start_s, end_s=v.end_s)
 
 
 def balancing_length(config: Config) -> float:

@@ -13,8 +13,9 @@ from pipeline.motion_cache import cached_motion, motion_key
 from pipeline.project import user_path
 from pipeline.steps.ingest import ingest_balance, ingest_swing_up
 from pipeline.steps.layout import DEMO_SEED, rng_for
+from pipeline.video_demo import summary_line, tracked_demonstration, write_video_files
 from stages.execute.world import build_world
-from stages.ingest import read_recording
+from stages.ingest import open_video, read_recording
 from stages.ingest.demonstrator import (
     Recording,
     balancing_motion,
@@ -26,10 +27,13 @@ from stages.ingest.demonstrator import (
 
 def check_user_files(config: Config) -> None:
     """Check the user's files the config names, before any job starts: the format of the
-    recordings, and that a robot MJCF compiles and has the joints and actuator it needs."""
+    recordings, that a video opens (its tracking is the job's), and that a robot MJCF compiles
+    and has the joints and actuator it needs."""
     for source in (config.demo.path, config.demo.balance_path):
         if source:
             read_recording(user_path(source))
+    if config.demo.video.path:
+        open_video(user_path(config.demo.video.path))
     if config.robot.path:
         build_world(settings.robot(config))
 
@@ -69,11 +73,18 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     d, human = config.demo, config.demo.demonstrator
     swing_path = Path(job) / "demo" / "demonstration.csv"
     balance_path = Path(job) / "demo" / "balancing.csv"
+    # Tracked and checked before anything is written: a refused video leaves no job files.
+    video = tracked_demonstration(config) if d.video.path else None
     if d.path:
         copy_user_file(config, d.path, swing_path, ingest_swing_up)
     if d.balance_path:
         copy_user_file(config, d.balance_path, balance_path, ingest_balance)
-    if not d.path:
+    if video:
+        path, tracked = video
+        print(summary_line(path, tracked), flush=True)
+        write_recording(swing_path, Recording(tracked.t, tracked.theta, tracked.x))
+        write_video_files(job, path, tracked)
+    elif not d.path:
         write_recording(swing_path, record(designed_swing_up(config), human.angle_noise_rad,
                                            human.position_noise_m,
                                            rng_for(config, DEMO_SEED, 0)))

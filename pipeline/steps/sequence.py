@@ -57,6 +57,8 @@ class Step:
 DEMONSTRATE = Step(
     "demonstrate", reads=(), writes=("demo",),
     params=("seed", "capture", "demo.path", "demo.balance_path", "demo.demonstrator",
+            "demo.video", "smoothing.swing", "demo.length_m", "demo.rescale",
+            "demo.rescale_to_m",  # a video's swing-up is checked as ingestion will see it
             "robot"),  # the designed swing-up ends inside `capture`; `robot`: §5's pendulum
 )
 INGEST = Step(

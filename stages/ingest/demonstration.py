@@ -25,10 +25,19 @@ def ingest_demonstration(
     With `length_ratio` other than 1 the swing-up is Froude-rescaled to a pendulum that many
     times as long (`froude_rescaled`) before it is segmented.
     """
-    t, theta, x = read_recording(path)
+    return demonstration_of(str(path), *read_recording(path), capture_angle, capture_velocity,
+                            lam, length_ratio)
+
+
+def demonstration_of(
+    source: str, t: np.ndarray, theta: np.ndarray, x: np.ndarray, capture_angle: float,
+    capture_velocity: float, lam: float | None = 1e-5, length_ratio: float = 1.0,
+) -> Demonstration:
+    """`ingest_demonstration` of positions already read (a tracked video's), with every
+    refusal naming `source`."""
     if abs(theta[0] + np.pi) > 0.6:
         raise InputError(
-            f"{path}: starts at theta = {theta[0]:.2f} rad, expected hanging at -pi "
+            f"{source}: starts at theta = {theta[0]:.2f} rad, expected hanging at -pi "
             "(theta = 0 upright)"
         )
     if length_ratio == 1.0:
@@ -40,13 +49,13 @@ def ingest_demonstration(
     captured = np.flatnonzero(in_capture_region(states, capture_angle, capture_velocity))
     if captured.size == 0:
         raise InputError(
-            f"{path}: never enters the capture region (within {capture_angle} rad of upright, "
+            f"{source}: never enters the capture region (within {capture_angle} rad of upright, "
             f"|theta_dot| < {capture_velocity} rad/s): not a swing-up"
         )
     transition = int(captured[0])
     if t[transition] < MIN_SWING_S:
         raise InputError(
-            f"{path}: swing-up of {t[transition]:.2f} s, expected at least {MIN_SWING_S} s"
+            f"{source}: swing-up of {t[transition]:.2f} s, expected at least {MIN_SWING_S} s"
         )
-    return Demonstration(source=str(path), t=t, states=states, accel=accel,
+    return Demonstration(source=source, t=t, states=states, accel=accel,
                          transition=transition)

@@ -42,10 +42,13 @@ def summary_line(path: Path, tracked: TrackedVideo) -> str:
             f"{1000 * tracked.metres_per_px:.3f} mm/px; {tracked.t.size} samples at 60 Hz")
 
 
-def write_video_files(job: Path, path: Path, tracked: TrackedVideo) -> None:
-    """The video's record and marker tracks in the job folder (module docstring)."""
-    tr = tracked.tracks
+def write_video_files(config: Config, job: Path, path: Path, tracked: TrackedVideo) -> None:
+    """The video's record and marker tracks in the job folder (module docstring); `time_scale`
+    is the ingested demonstration's time per video second (Froude rescaling's)."""
+    tr, video = tracked.tracks, settings.video(config)
     io.write_json(Path(job) / VIDEO_JSON, {
+        "time_scale": float(np.sqrt(settings.demo_length_ratio(config))),
+        "hand_rgb": list(video.hand.rgb), "tip_rgb": list(video.tip.rgb),
         "path": str(path.resolve()), "fps": tr.fps, "width": tr.width, "height": tr.height,
         "start_s": tr.start_s, "frames": int(tr.t.size), "metres_per_px": tracked.metres_per_px,
         "hand_lost": int(tr.hand_lost.sum()), "tip_lost": int(tr.tip_lost.sum())})

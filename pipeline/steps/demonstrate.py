@@ -83,7 +83,7 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
         path, tracked = video
         print(summary_line(path, tracked), flush=True)
         write_recording(swing_path, Recording(tracked.t, tracked.theta, tracked.x))
-        write_video_files(job, path, tracked)
+        write_video_files(config, job, path, tracked)
     elif not d.path:
         write_recording(swing_path, record(designed_swing_up(config), human.angle_noise_rad,
                                            human.position_noise_m,

@@ -19,6 +19,9 @@ from pipeline import io
 from pipeline.config import job_name
 from pipeline.steps.layout import trials_that_ran
 from pipeline.tracking.names import trial_title
+from pipeline.tracking.video_view import ROOT as VIDEO_ROOT
+from pipeline.tracking.video_view import log_video, video_view
+from pipeline.video_demo import video_of
 from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
@@ -228,15 +231,21 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
                         rrb.Blueprint(_trial_view(trial)),
                         lambda rec, trial=trial: _log_trial(rec, trial, demo, geometry))
 
+    video = video_of(job)
+
     def log_all(rec) -> None:
-        """Every trial into the job's recording."""
+        """Every trial into the job's recording, and a video demonstration's video."""
         for trial in loaded:
             _log_trial(rec, trial, demo, geometry)
+        if video:
+            log_video(rec, *video, TIMELINE)
+            for name, index in (("theta", THETA), ("x", X)):
+                _series(rec, f"{VIDEO_ROOT}/{name}/demo", demo.t, demo.states[:, index], "demo")
 
     path = job / "swingup.rrd"
-    views = [_trial_view(trial) for trial in loaded]
-    # the last trial opens first: the one the job ended on
-    blueprint = rrb.Blueprint(rrb.Tabs(*views, active_tab=len(views) - 1)) if views else None
+    # the video's tab after the trials'; the last trial opens first: the one the job ended on
+    views = [_trial_view(trial) for trial in loaded] + ([video_view()] if video else [])
+    blueprint = rrb.Blueprint(rrb.Tabs(*views, active_tab=len(loaded) - 1)) if views else None
     _save_recording(path, application, name, properties, blueprint, log_all)
     return path
 

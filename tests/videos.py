@@ -37,6 +37,7 @@ class Scene:
     noise_std: float = 0.0  # Gaussian image noise, 8-bit levels
     clutter: bool = False  # a static background of shapes in other colours
     hidden_tip: frozenset[int] = field(default_factory=frozenset)  # frames without the tip
+    stretch: float = 0.0  # the tip's distance varies by this fraction (no rigid pendulum)
     codec: str = "libx264"  # PyAV codec; "mpeg4" for an AVI
     seed: int = 0
 
@@ -64,8 +65,8 @@ def pixels(scene: Scene, theta: float, x: float,
     `centre_m` in the middle of the image."""
     u0, v0 = scene.width / 2, scene.height / 2
     hand = (u0 + (x - centre_m) * scene.px_per_m, v0)
-    tip = (hand[0] - scene.length_m * np.sin(theta) * scene.px_per_m,
-           v0 - scene.length_m * np.cos(theta) * scene.px_per_m)
+    length = scene.length_m * (1.0 + scene.stretch * np.sin(3.0 * theta)) * scene.px_per_m
+    tip = (hand[0] - length * np.sin(theta), v0 - length * np.cos(theta))
     return hand, tip
 
 
@@ -113,7 +114,10 @@ def write_video(path: Path, scene: Scene, t: np.ndarray, theta: np.ndarray,
     with av.open(str(path), "w") as container:
         stream = container.add_stream(scene.codec, rate=Fraction(scene.fps).limit_denominator())
         stream.width, stream.height, stream.pix_fmt = scene.width, scene.height, "yuv420p"
-        stream.options = {"preset": "veryfast"}  # the tests' time; the codec is still H.264
+        if scene.codec == "libx264":
+            stream.options = {"preset": "veryfast"}  # the tests' time; the codec is still H.264
+        else:
+            stream.bit_rate = 8_000_000  # MPEG-4 part 2's default (200 kbit/s) smears markers
         for image in frames(scene, t, theta, x):
             for packet in stream.encode(av.VideoFrame.from_ndarray(image, format="rgb24")):
                 container.mux(packet)

@@ -141,8 +141,10 @@ stages:
     - pipeline/tracking
     - stages/__init__.py
     - stages/bounds.py
+    - stages/ingest
     - stages/options.py
     - stages/robot.py
+    - stages/task.py
     - stages/vocabulary.py
     - outputs/ingest/demonstration.npz
     - outputs/trials/1/evaluation.json

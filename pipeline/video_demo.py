@@ -16,10 +16,8 @@ import numpy as np
 from pipeline import io, settings
 from pipeline.config import Config
 from pipeline.project import user_path
+from pipeline.steps.layout import VIDEO_JSON, VIDEO_TRACKS
 from stages.ingest import TrackedVideo, demonstration_of, track_video
-
-VIDEO_JSON = "demo/video.json"  # job-relative: the video's path and what tracking found
-VIDEO_TRACKS = "demo/video_tracks.npz"  # job-relative: the markers' pixels per frame
 
 
 def tracked_demonstration(config: Config) -> tuple[Path, TrackedVideo]:
@@ -55,10 +53,3 @@ def write_video_files(config: Config, job: Path, path: Path, tracked: TrackedVid
     io.write_npz(Path(job) / VIDEO_TRACKS, t=tr.t, hand=tr.hand, tip=tr.tip,
                  hand_lost=tr.hand_lost, tip_lost=tr.tip_lost)
 
-
-def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
-    """A job's video record and marker tracks, None if its demonstration is no video's."""
-    record = Path(job) / VIDEO_JSON
-    if not record.exists():
-        return None
-    return io.read_json(record), io.read_npz(Path(job) / VIDEO_TRACKS)

@@ -21,9 +21,9 @@ from pipeline import io, settings
 from pipeline.colors import parse_color
 from pipeline.config import compose
 from pipeline.steps.demonstrate import demonstrate, designed_swing_up
+from pipeline.steps.layout import VIDEO_JSON
 from pipeline.steps.sequence import run_trials
 from pipeline.tracking.recording import write_recordings
-from pipeline.video_demo import VIDEO_JSON
 from stages.ingest import read_recording, track_video
 from stages.vocabulary import InputError
 

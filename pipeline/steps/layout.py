@@ -12,11 +12,22 @@ from pipeline.config import Config
 from stages.vocabulary import LearnerState
 
 DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
+# A video demonstration's record (its path, frame rate, scale) and marker pixels per frame
+# (`pipeline.video_demo`), for the Rerun recording.
+VIDEO_JSON, VIDEO_TRACKS = "demo/video.json", "demo/video_tracks.npz"
 
 
 def rng_for(config: Config, stream: int, index: int = 0) -> np.random.Generator:
     """A random generator determined by the config's seed, a stream and an index."""
     return np.random.default_rng([config.seed, stream, index])
+
+
+def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
+    """A job's video record and marker tracks, None if its demonstration is no video's."""
+    record = Path(job) / VIDEO_JSON
+    if not record.exists():
+        return None
+    return io.read_json(record), io.read_npz(Path(job) / VIDEO_TRACKS)
 
 
 def trial_dir(job: Path, k: int) -> Path:

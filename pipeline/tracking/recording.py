@@ -17,11 +17,10 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import job_name
-from pipeline.steps.layout import trials_that_ran
+from pipeline.steps.layout import trials_that_ran, video_of
 from pipeline.tracking.names import trial_title
 from pipeline.tracking.video_view import ROOT as VIDEO_ROOT
 from pipeline.tracking.video_view import log_video, video_view
-from pipeline.video_demo import video_of
 from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"

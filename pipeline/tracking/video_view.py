@@ -14,8 +14,6 @@ from pathlib import Path
 
 import numpy as np
 
-from stages.ingest import video_frames
-
 ROOT = "demonstration"
 MP4_SUFFIXES = {".mp4", ".m4v"}  # what Rerun's AssetVideo decodes; others are sent as images
 IMAGE_FPS = 10.0  # other containers: at most this many frames a second ...
@@ -45,6 +43,9 @@ def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -
             timeline, duration=(stamps / 1e9 - record["start_s"]) * scale)],
             columns=rr.VideoFrameReference.columns_nanos(stamps))
     elif path.is_file():
+        # decoded here only: an MP4 (the usual case) never loads the tracking's code
+        from stages.ingest import video_frames
+
         fps = float(record["fps"])
         every = max(1, int(round(fps / IMAGE_FPS)))
         _, width, _, frames = video_frames(path, record["start_s"], record["start_s"] + t[-1])

@@ -30,6 +30,7 @@ stages:
     cmd: python -m pipeline.dvc_stages demonstrate
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
@@ -40,6 +41,7 @@ stages:
     - pipeline/project.py
     - pipeline/settings.py
     - pipeline/steps
+    - pipeline/video_demo.py
     - stages
     params:
     - seed
@@ -47,6 +49,11 @@ stages:
     - demo.path
     - demo.balance_path
     - demo.demonstrator
+    - demo.video
+    - smoothing.swing
+    - demo.length_m
+    - demo.rescale
+    - demo.rescale_to_m
     - robot
     outs:
     - outputs/demo
@@ -54,6 +61,7 @@ stages:
     cmd: python -m pipeline.dvc_stages ingest
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
@@ -84,6 +92,7 @@ stages:
       cmd: python -m pipeline.dvc_stages trial ${key}
       deps:
       - pipeline/__init__.py
+      - pipeline/colors.py
       - pipeline/config.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
@@ -118,6 +127,7 @@ stages:
     cmd: python -m pipeline.dvc_report
     deps:
     - pipeline/__init__.py
+    - pipeline/colors.py
     - pipeline/config.py
     - pipeline/dvc_report.py
     - pipeline/dvc_stages.py
@@ -132,8 +142,10 @@ stages:
     - pipeline/tracking
     - stages/__init__.py
     - stages/bounds.py
+    - stages/ingest
     - stages/options.py
     - stages/robot.py
+    - stages/task.py
     - stages/vocabulary.py
     - outputs/ingest/demonstration.npz
     - outputs/trials/1/evaluation.json

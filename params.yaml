@@ -63,8 +63,8 @@ demo:
     start_s: null
     end_s: null
     hue_tolerance_deg: 12.0
-    min_saturation: 0.35
-    min_value: 0.25
+    min_saturation: 0.5
+    min_value: 0.5
     min_area_px: 20
     max_lost_fraction: 0.1
     max_distance_variation: 0.15

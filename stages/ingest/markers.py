@@ -17,12 +17,13 @@ OPENING = np.ones((5, 5), np.uint8)
 
 @dataclass(frozen=True)
 class MarkerColor:
-    """What counts as a marker's pixel: its hue within a tolerance, saturated and bright enough."""
+    """What counts as a marker's pixel: its hue within a tolerance, and at least a fraction of
+    the marker colour's own saturation and brightness."""
 
     rgb: tuple[int, int, int]
     hue_tolerance_deg: float
-    min_saturation: float  # 0..1
-    min_value: float  # 0..1
+    min_saturation: float  # a fraction of the marker colour's saturation
+    min_value: float  # a fraction of the marker colour's value (brightness)
     min_area_px: int  # the smallest blob taken for the marker
 
     @property
@@ -32,13 +33,15 @@ class MarkerColor:
 
     def mask(self, hsv: np.ndarray) -> np.ndarray:
         """The frame's pixels of this colour (an 8-bit HSV frame), opened against noise."""
-        hue, _, _ = colorsys.rgb_to_hsv(*(c / 255.0 for c in self.rgb))
+        hue, saturation, value = colorsys.rgb_to_hsv(*(c / 255.0 for c in self.rgb))
         centre = hue * 360.0 * HUE_SCALE
         distance = np.abs(hsv[..., 0].astype(np.int16) - centre)
         distance = np.minimum(distance, HUE_LEVELS - distance)  # hue is circular: red wraps
+        # Relative floors: a wooden stick or a brown box has an orange marker's hue, but half
+        # its saturation or brightness at most, as the camera sees both in the same light.
         mask = ((distance <= self.hue_tolerance_deg * HUE_SCALE)
-                & (hsv[..., 1] >= self.min_saturation * 255)
-                & (hsv[..., 2] >= self.min_value * 255)).astype(np.uint8)
+                & (hsv[..., 1] >= self.min_saturation * saturation * 255)
+                & (hsv[..., 2] >= self.min_value * value * 255)).astype(np.uint8)
         return cv2.morphologyEx(mask, cv2.MORPH_OPEN, OPENING)
 
 

@@ -10,12 +10,13 @@ tip_color: "#ff7f0e"
 marker_distance_m: 0.18  # hand to tip marker: fixes the image's scale only (demo.length_m is L)
 start_s: null  # trim: the video's time of the first frame used [s]; null: its start
 end_s: null  # trim: of the last [s]; null: its end
-# A pixel is a marker's when its hue is within hue_tolerance_deg of the marker's and it is at
-# least this saturated and bright (0..1): 12° keeps orange apart from red and yellow, and a
-# 0.35 saturation floor leaves the grey, white and black of a room out.
+# A pixel is a marker's when its hue is within hue_tolerance_deg of the marker's and its
+# saturation and brightness are at least these fractions of the marker colour's own: 12° keeps
+# orange apart from red and yellow; half the saturation leaves the grey, white and black of a
+# room out, half the brightness the brown of a wooden stick or a table (an orange's hue, dark).
 hue_tolerance_deg: 12.0
-min_saturation: 0.35
-min_value: 0.25
+min_saturation: 0.5
+min_value: 0.5
 min_area_px: 20  # the smallest blob taken for a marker: a few noisy pixels are none
 # A marker missing from more than this fraction of the frames (per marker) is refused; fewer
 # lost frames are interpolated: 10 % is a 0.3 s gap in a 3 s swing-up at most.

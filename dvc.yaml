@@ -48,6 +48,11 @@ stages:
     - demo.balance_path
     - demo.demonstrator
     - robot
+    - feasibility
+    - smoothing.swing
+    - demo.length_m
+    - demo.rescale
+    - demo.rescale_to_m
     outs:
     - outputs/demo
   ingest:
@@ -75,6 +80,7 @@ stages:
     - demo.rescale_to_m
     - demo.demonstrator.length_m
     - robot
+    - feasibility
     outs:
     - outputs/ingest
     - outputs/trials/0

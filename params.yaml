@@ -145,3 +145,5 @@ smoothing:
 success:
   hold_s: 5.0
   angle_rad: 0.35
+feasibility:
+  work_share: 0.65

@@ -45,6 +45,16 @@ smoothing:
   # (robot trials are smoothed as the task model needs: `model.trial_smoothing`)
   balance: 1.0e-3  # balancing data for Eq. 3: heavier, as the balancing hand moves slowly
 
+feasibility:
+  # Before trial 1 a job warns when the (rescaled) demonstration asks the hand for more than
+  # the robot gives, and demo.demonstrator.pumps=auto takes the fewest pumps that fit: the
+  # hand's acceleration limit must keep this share of the work the demonstrated hand does on
+  # the pendulum (its accelerations clipped at the limit), and its travel must fit the
+  # workspace. On dm_control's cart-pole (4.5 m/s^2; recorded with noise, seeds 0-5) the
+  # one-pump demonstration keeps 0.44-0.51 and never learns, the hardest two-pump one
+  # 0.55-0.62 and learns on trial 3, demo=two_pump's 0.70-0.74 and learns on trial 2.
+  work_share: 0.65
+
 success:
   hold_s: 5.0  # balanced this long ...
   angle_rad: 0.35  # ... within this angle of upright, the hand inside the workspace

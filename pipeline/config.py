@@ -38,6 +38,9 @@ from stages.options import (
 from stages.robot import RobotSettings
 from stages.vocabulary import SLOWEST_C, InputError
 
+# The synthetic demonstrator's choices of pumps: a count, or the fewest the robot allows.
+AUTO_PUMPS = "auto"
+PUMPS = (1, 2, AUTO_PUMPS)
 POSITIVE_OR_INF = bounded(Bound(0.0, low_open=True, infinite_allowed=True))
 
 
@@ -45,7 +48,9 @@ POSITIVE_OR_INF = bounded(Bound(0.0, low_open=True, infinite_allowed=True))
 class DemonstratorConfig:
     """The synthetic human demonstrator (`stages.ingest.demonstrator`)."""
 
-    pumps: int = field(metadata=bounded(Bound(1.0, 2.0)))
+    # 1, 2, or "auto": the fewest whose swing-up the robot's hand allows (checked by hand:
+    # OmegaConf has no unions, and an Enum would record the counts as names).
+    pumps: Any
     length_m: float = field(metadata=POSITIVE)
     hand_range_m: float = field(metadata=POSITIVE)
     balance_after_s: float = field(metadata=NON_NEGATIVE)
@@ -56,6 +61,13 @@ class DemonstratorConfig:
     angle_noise_rad: float = field(metadata=NON_NEGATIVE)
     position_noise_m: float = field(metadata=NON_NEGATIVE)
     pump_accel_m_s2: float | None = field(metadata=POSITIVE)
+
+
+@dataclass
+class FeasibilityConfig:
+    """The check of a demonstration against the robot's hand (`stages.ingest.feasibility`)."""
+
+    work_share: float = field(metadata=SHARE)
 
 
 @dataclass
@@ -241,6 +253,7 @@ class Config:
     balance: BalanceConfig
     smoothing: SmoothingConfig
     success: SuccessConfig
+    feasibility: FeasibilityConfig
 
     def as_dict(self) -> dict[str, Any]:
         """The config as plain nested dicts (what summary.json and MLflow params carry)."""
@@ -341,6 +354,9 @@ def _experiment_relations(config: Config, node: str = "") -> None:
         if getattr(robot.hand, name) is None and not robot.path:
             _refuse(f"robot.hand.{name}", None,
                     "a value > 0 (null, the model's own, needs a model file robot.path)")
+    pumps = demo.demonstrator.pumps
+    if pumps not in PUMPS or isinstance(pumps, bool | float):
+        _refuse("demo.demonstrator.pumps", pumps, "1, 2 or auto (the fewest the robot allows)")
     if demo.rescale and demo.path and demo.length_m is None:
         _refuse("demo.length_m", None, "the length [m] of the pendulum in demo.path to rescale "
                 "its swing-up (demo.rescale)")

@@ -17,7 +17,8 @@ from pipeline.project import user_path
 # The stage packages load a module when a name of it is first used (lazy_loader): a step's
 # process imports the libraries of the settings it builds, not of every stage's.
 from stages import evaluate, execute, fit, plan
-from stages.execute.world import build_world, pendulum_length
+from stages.execute.world import FORCE_SHARE, World, build_world, pendulum_length
+from stages.ingest.feasibility import HandLimits
 from stages.robot import RobotSettings
 from stages.task import Eq6Weights
 from stages.vocabulary import FRAME_DT, BalancePolicy
@@ -64,6 +65,16 @@ def balancing_length(config: Config) -> float:
     human = config.demo.demonstrator
     return robot_pendulum_length(config) if human.balance_length_m is None \
         else human.balance_length_m
+
+
+def hand_limits(config: Config, world: World | None = None) -> HandLimits:
+    """What the robot's hand gives (from `world`, the robot's own, if given), and whence."""
+    world = world or build_world(robot(config))
+    if config.robot.hand.accel_limit_m_s2 is not None or world.force_limit is None:
+        origin = "robot.hand.accel_limit_m_s2"
+    else:
+        origin = f"{FORCE_SHARE:.0%} of {world.force_limit:g} N over {world.moving_mass:.3g} kg"
+    return HandLimits(accel=world.accel_limit, workspace=world.workspace, origin=origin)
 
 
 def capture(config: Config) -> tuple[float, float]:

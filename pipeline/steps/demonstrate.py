@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io, settings
-from pipeline.config import Config
+from pipeline.config import AUTO_PUMPS, PUMPS, Config
 from pipeline.motion_cache import cached_motion, motion_key
 from pipeline.project import user_path
 from pipeline.steps.ingest import ingest_balance, ingest_swing_up
 from pipeline.steps.layout import DEMO_SEED, rng_for
-from stages.execute.world import build_world
-from stages.ingest import read_recording
+from stages.execute.world import World, build_world
+from stages.ingest import demonstration_from, read_recording
 from stages.ingest.demonstrator import (
     Recording,
     balancing_motion,
@@ -22,16 +22,18 @@ from stages.ingest.demonstrator import (
     record,
     swing_up_motion,
 )
+from stages.ingest.feasibility import describe, fits, hand_demand
+from stages.vocabulary import InputError
 
 
-def check_user_files(config: Config) -> None:
+def check_user_files(config: Config) -> World | None:
     """Check the user's files the config names, before any job starts: the format of the
-    recordings, and that a robot MJCF compiles and has the joints and actuator it needs."""
+    recordings, and that a robot MJCF compiles and has the joints and actuator it needs;
+    returns the user's robot (None: the built one)."""
     for source in (config.demo.path, config.demo.balance_path):
         if source:
             read_recording(user_path(source))
-    if config.robot.path:
-        build_world(settings.robot(config))
+    return build_world(settings.robot(config)) if config.robot.path else None
 
 
 def write_recording(path: Path, recording: Recording) -> None:
@@ -52,12 +54,45 @@ def copy_user_file(config: Config, source: str, target: Path,
     io.write_bytes(target, path.read_bytes())
 
 
-def designed_swing_up(config: Config) -> Recording:
-    """The synthetic demonstrator's swing-up without noise, from the cache when it has it."""
+def designed_swing_up(config: Config, pumps: int | None = None) -> Recording:
+    """The synthetic demonstrator's swing-up without noise with `pumps` pumps (None: the
+    config's count, or with pumps=auto the fewest that fit), from the cache when it has it."""
     human = config.demo.demonstrator
-    args = (human.pumps, human.length_m, human.hand_range_m, settings.capture(config),
-            human.balance_after_s, human.pump_accel_m_s2)
+    # The key holds the count itself, so that auto shares the entries of 1 and 2.
+    args = (pumps or demonstrated_pumps(config)[0], human.length_m, human.hand_range_m,
+            settings.capture(config), human.balance_after_s, human.pump_accel_m_s2)
     return cached_motion(motion_key("swing_up", args=args), lambda: swing_up_motion(*args))
+
+
+def demonstrated_pumps(config: Config, world: World | None = None) -> tuple[int, str | None]:
+    """The synthetic demonstrator's count of pumps, and with pumps=auto the line saying which
+    it took: the fewest whose swing-up, ingested as the job's will be, fits the robot's hand
+    (`world`, built if not given); with none fitting, two, the gentler."""
+    human = config.demo.demonstrator
+    if human.pumps != AUTO_PUMPS:
+        return human.pumps, None
+    limits = settings.hand_limits(config, world)
+    gives = f"the robot's {limits.accel:.1f} m/s² and ±{limits.workspace:g} m"
+    counts = [p for p in PUMPS if p != AUTO_PUMPS]
+    refused = []
+    for pumps in counts:
+        try:
+            motion = designed_swing_up(config, pumps)
+        except InputError:
+            if pumps == counts[-1]:
+                raise
+            refused.append(f"no {pumps}-pump swing-up with these settings")
+            continue
+        demand = hand_demand(demonstration_from(
+            f"the designed {pumps}-pump swing-up", motion.t, motion.theta, motion.x,
+            *settings.capture(config), config.smoothing.swing, settings.demo_length_ratio(config),
+        ), config.feasibility.work_share)
+        if fits(demand, limits):
+            break
+        refused.append(f"{pumps} asks {describe(demand)}")
+    choice = "the fewest that fit" if fits(demand, limits) else "the gentler, though none fits"
+    return pumps, (f"demo.demonstrator.pumps=auto: {pumps}, {choice} {gives}"
+                   + "".join(f"; {r}" for r in refused))
 
 
 def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
@@ -65,7 +100,10 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
 
     The first step of a job, so it checks all the user's files before anything is written.
     """
-    check_user_files(config)
+    world = check_user_files(config)
+    # Printed here, once per job: every step that builds the world would otherwise repeat it.
+    if world is not None and world.timestep_note:
+        print(world.timestep_note, flush=True)
     d, human = config.demo, config.demo.demonstrator
     swing_path = Path(job) / "demo" / "demonstration.csv"
     balance_path = Path(job) / "demo" / "balancing.csv"
@@ -74,7 +112,11 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if d.balance_path:
         copy_user_file(config, d.balance_path, balance_path, ingest_balance)
     if not d.path:
-        write_recording(swing_path, record(designed_swing_up(config), human.angle_noise_rad,
+        pumps, note = demonstrated_pumps(config, world)
+        if note:
+            print(note, flush=True)
+        write_recording(swing_path, record(designed_swing_up(config, pumps),
+                                           human.angle_noise_rad,
                                            human.position_noise_m,
                                            rng_for(config, DEMO_SEED, 0)))
     if not d.balance_path:

@@ -11,6 +11,7 @@ from pipeline.config import Config, plain
 from pipeline.steps.layout import trial_dir, write_database
 from stages.fit import ROW_COLUMNS
 from stages.ingest import ingest_balancing, ingest_demonstration
+from stages.ingest.feasibility import hand_demand, shortfall
 from stages.vocabulary import BalanceData, Demonstration, LearnerState
 
 
@@ -26,11 +27,30 @@ def ingest_balance(config: Config, path: Path) -> BalanceData:
     return ingest_balancing(path, config.smoothing.balance)
 
 
+def feasibility_warning(config: Config, demo: Demonstration) -> str | None:
+    """The line warning that the ingested swing-up asks more of the robot's hand than it gives,
+    with the remedies that apply to the config; None where it fits."""
+    d = config.demo
+    demand = hand_demand(demo, config.feasibility.work_share)
+    limits = settings.hand_limits(config)
+    remedies = []
+    if not d.path and d.demonstrator.pumps == 1:
+        remedies.append("demo=two_pump (or demo.demonstrator.pumps=auto)")
+    if not d.rescale:
+        remedies.append("demo.rescale=true")
+    if demand.travel > limits.workspace:
+        remedies.append("a longer workspace")
+    return shortfall(demand, limits, remedies)
+
+
 def ingest(config: Config, job: Path) -> None:
     """The job's demonstration files ingested, and the initial learner state, as files."""
     job = Path(job)
     demo = ingest_swing_up(config, job / "demo" / "demonstration.csv")
     balancing = ingest_balance(config, job / "demo" / "balancing.csv")
+    warning = feasibility_warning(config, demo)
+    if warning:
+        print(warning, flush=True)  # the last step before trial 1: learning goes on
     io.save_demonstration(job / "ingest" / "demonstration.npz", demo)
     io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
                  states=balancing.states, accel=balancing.accel)

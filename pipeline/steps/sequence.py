@@ -57,14 +57,18 @@ class Step:
 DEMONSTRATE = Step(
     "demonstrate", reads=(), writes=("demo",),
     params=("seed", "capture", "demo.path", "demo.balance_path", "demo.demonstrator",
-            "robot"),  # the designed swing-up ends inside `capture`; `robot`: §5's pendulum
+            "robot",  # the designed swing-up ends inside `capture`; `robot`: §5's pendulum
+            # pumps=auto: the swing-up that fits the robot's hand, as ingested
+            "feasibility", "smoothing.swing", "demo.length_m", "demo.rescale",
+            "demo.rescale_to_m"),
 )
 INGEST = Step(
     "ingest", reads=("demo",), writes=("ingest", "trials/0"),
     params=("capture.angle_rad", "capture.velocity_rad_s", "smoothing.swing",
             "smoothing.balance", "model.hand_from", "demo.length_m", "demo.rescale",
             "demo.rescale_to_m", "demo.demonstrator.length_m",
-            "robot"),  # a demonstration is rescaled to the robot's pendulum
+            "robot",  # a demonstration is rescaled to the robot's pendulum
+            "feasibility"),  # the warning before trial 1
 )
 TRIAL_STEPS = (
     Step("fit",

@@ -121,6 +121,10 @@ class World:
         default to the model's (see `FORCE_SHARE`).
         """
         self.model = model
+        # The executor steps whole 60 Hz frames: a step that does not divide the frame is
+        # replaced (`frame_timestep`), the model's integrator kept.
+        self.model_timestep = float(model.opt.timestep)
+        model.opt.timestep = frame_timestep(self.model_timestep)
         self.data = mujoco.MjData(model)
         self.source = source
         slider_id = self._joint(slider, mujoco.mjtJoint.mjJNT_SLIDE, "slide")
@@ -137,10 +141,6 @@ class World:
                               "contain 0, where the hand starts")
         if model.jnt_limited[hinge_id]:
             raise self._error(f"joint {hinge!r} is limited: expected a hinge that turns freely")
-        steps = FRAME_DT / model.opt.timestep
-        if abs(steps - round(steps)) > 1e-6:
-            raise self._error(f"timestep {model.opt.timestep!r} s: expected 1/60 s divided by a "
-                              "whole number")
         self._slider_q = model.jnt_qposadr[slider_id]
         self._slider_v = model.jnt_dofadr[slider_id]
         self._hinge_q = model.jnt_qposadr[hinge_id]
@@ -155,9 +155,20 @@ class World:
         self.workspace = self.range if workspace is None else float(workspace)
         (moving_mass, coupling), (_, inertia) = self._upright_mass_matrix()
         self._effective_length = float(inertia / abs(coupling))
-        self.accel_limit = (self._derived_accel_limit(moving_mass) if accel_limit is None
+        self.moving_mass = float(moving_mass)
+        self.force_limit = self._force_limit()  # None for a model whose force is unbounded
+        self.accel_limit = (self._derived_accel_limit() if accel_limit is None
                             else float(accel_limit))
         self.substeps = int(round(FRAME_DT / model.opt.timestep))
+
+    @property
+    def timestep_note(self) -> str | None:
+        """One line saying that the model's timestep was replaced, or None where it was kept."""
+        if self.timestep == self.model_timestep:
+            return None
+        return (f"{self.source}: timestep {self.model_timestep:g} s replaced by "
+                f"1/{60 * self.substeps} s ({self.timestep:.6f} s), the longest step not above "
+                "it that divides the 60 Hz frame (its integrator kept)")
 
     def _error(self, problem: str) -> InputError:
         """A refusal naming the model's file."""
@@ -255,10 +266,19 @@ class World:
         sign = -1.0 if float(np.cross(axis, up) @ along) > 0.0 else 1.0
         return sign, upright
 
-    def _derived_accel_limit(self, moving_mass: float) -> float:
+    def _derived_accel_limit(self) -> float:
         """`FORCE_SHARE` of the acceleration the actuator's force limit gives the moving mass."""
+        if self.force_limit is None:
+            index = self._actuator
+            name = (mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, index)
+                    or f"#{index}")
+            raise self._error(f"actuator {name!r} has no force or control limit that bounds the "
+                              "hand's force both ways: set robot.hand.accel_limit_m_s2")
+        return float(FORCE_SHARE * self.force_limit / self.moving_mass)
+
+    def _force_limit(self) -> float | None:
+        """The largest force [N] the actuator gives the slider both ways (None: unbounded)."""
         model, index = self.model, self._actuator
-        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_ACTUATOR, index) or f"#{index}"
         gear, drive = abs(self.drive.gear), self.drive
         limits = []
         if model.actuator_forcelimited[index]:
@@ -273,10 +293,7 @@ class World:
             low, high = sorted(drive.gain[0] * v + drive.bias[0]
                                for v in model.actuator_ctrlrange[index])
             limits.append(gear * min(-low, high))
-        if not limits or min(limits) <= 0.0:
-            raise self._error(f"actuator {name!r} has no force or control limit that bounds the "
-                              "hand's force both ways: set robot.hand.accel_limit_m_s2")
-        return float(FORCE_SHARE * min(limits) / moving_mass)
+        return float(min(limits)) if limits and min(limits) > 0.0 else None
 
     def addresses(self) -> tuple[int, int, int, int, int]:
         """Indices into qpos, qvel and ctrl for code that reads them every physics step.
@@ -363,6 +380,16 @@ class World:
         matrix = self.mass_matrix()
         self.reset()
         return matrix
+
+
+def frame_timestep(timestep: float) -> float:
+    """The physics step used for a model's `timestep`: the longest that divides 1/60 s and is
+    not above it (the model's own where it divides the frame, to rounding)."""
+    steps = FRAME_DT / timestep
+    if abs(steps - round(steps)) <= 1e-6:
+        return timestep
+    # Never coarser than the model's: its author chose the step for stability and accuracy.
+    return FRAME_DT / math.ceil(steps)
 
 
 def _vector(v: np.ndarray) -> str:

@@ -26,9 +26,19 @@ def ingest_demonstration(
     times as long (`froude_rescaled`) before it is segmented.
     """
     t, theta, x = read_recording(path)
+    return demonstration_from(str(path), t, theta, x, capture_angle, capture_velocity, lam,
+                              length_ratio)
+
+
+def demonstration_from(
+    source: str, t: np.ndarray, theta: np.ndarray, x: np.ndarray, capture_angle: float,
+    capture_velocity: float, lam: float | None = 1e-5, length_ratio: float = 1.0,
+) -> Demonstration:
+    """The demonstration of recorded positions (`source` names them in errors), ingested as
+    `ingest_demonstration` does a file."""
     if abs(theta[0] + np.pi) > 0.6:
         raise InputError(
-            f"{path}: starts at theta = {theta[0]:.2f} rad, expected hanging at -pi "
+            f"{source}: starts at theta = {theta[0]:.2f} rad, expected hanging at -pi "
             "(theta = 0 upright)"
         )
     if length_ratio == 1.0:
@@ -40,13 +50,13 @@ def ingest_demonstration(
     captured = np.flatnonzero(in_capture_region(states, capture_angle, capture_velocity))
     if captured.size == 0:
         raise InputError(
-            f"{path}: never enters the capture region (within {capture_angle} rad of upright, "
+            f"{source}: never enters the capture region (within {capture_angle} rad of upright, "
             f"|theta_dot| < {capture_velocity} rad/s): not a swing-up"
         )
     transition = int(captured[0])
     if t[transition] < MIN_SWING_S:
         raise InputError(
-            f"{path}: swing-up of {t[transition]:.2f} s, expected at least {MIN_SWING_S} s"
+            f"{source}: swing-up of {t[transition]:.2f} s, expected at least {MIN_SWING_S} s"
         )
-    return Demonstration(source=str(path), t=t, states=states, accel=accel,
+    return Demonstration(source=source, t=t, states=states, accel=accel,
                          transition=transition)

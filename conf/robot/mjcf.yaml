@@ -3,8 +3,9 @@
 # The model needs a limited slide joint (horizontal; its range, which must contain 0, is the
 # hand's workspace), an unlimited hinge on a body the slider moves, its axis horizontal and
 # perpendicular to the slider, no other degrees of freedom, an actuator on the slider (a motor,
-# a position servo or a general actuator with affine gain and bias), gravity 9.81 and a timestep
-# that divides 1/60 s. theta = 0 is wherever the pole's centre of mass is above the hinge.
+# a position servo or a general actuator with affine gain and bias) and gravity 9.81; a timestep
+# that does not divide 1/60 s is replaced by the longest that does and is not longer (one line
+# says so). theta = 0 is wherever the pole's centre of mass is above the hinge.
 # The executor drives it by inverse dynamics on the model's own mass matrix (a position servo:
 # around the reference it tracks); the hand's limits and the pendulum's length come from the
 # model. The built robot's hand, servo lag, pendulum and physics_hz values are not used.

@@ -81,7 +81,7 @@ def demonstrated_pumps(config: Config, world: World | None = None) -> tuple[int,
         except InputError:
             if pumps == counts[-1]:
                 raise
-            refused.append(f"no {pumps}-pump swing-up with these settings")
+            refused.append(f"no {pumps}-pump swing-up at this pump_accel_m_s2")
             continue
         demand = hand_demand(demonstration_from(
             f"the designed {pumps}-pump swing-up", motion.t, motion.theta, motion.x,

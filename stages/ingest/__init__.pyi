@@ -7,6 +7,6 @@ from .recording import COLUMNS, read_recording
 from .smoothing import smooth
 
 __all__ = [
-    "COLUMNS", "MIN_SWING_S", "demonstration_from", "froude_rescaled", "ingest_balancing", "ingest_demonstration",
-    "read_recording", "smooth",
+    "COLUMNS", "MIN_SWING_S", "demonstration_from", "froude_rescaled", "ingest_balancing",
+    "ingest_demonstration", "read_recording", "smooth",
 ]

@@ -81,6 +81,8 @@ stages:
     - demo.demonstrator.length_m
     - robot
     - feasibility
+    - demo.path
+    - demo.demonstrator.pumps
     outs:
     - outputs/ingest
     - outputs/trials/0

@@ -68,7 +68,7 @@ INGEST = Step(
             "smoothing.balance", "model.hand_from", "demo.length_m", "demo.rescale",
             "demo.rescale_to_m", "demo.demonstrator.length_m",
             "robot",  # a demonstration is rescaled to the robot's pendulum
-            "feasibility"),  # the warning before trial 1
+            "feasibility", "demo.path", "demo.demonstrator.pumps"),  # the warning's line
 )
 TRIAL_STEPS = (
     Step("fit",

@@ -8,7 +8,7 @@ import pytest
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
 from stages.execute.world import build_world, frame_timestep
-from stages.vocabulary import FRAME_DT
+from stages.vocabulary import FRAME_DT, InputError
 
 # dm_control's cart-pole as published: timestep 0.01 s, RK4, a 10 N motor, a 1 m pole.
 DM_CARTPOLE = PROJECT_ROOT / "tests" / "models" / "dm_cartpole.xml"
@@ -71,3 +71,10 @@ def test_an_unmodified_model_learns_at_its_timestep(tmp_path, capsys, timestep):
     assert [line for line in lines if "replaced by" in line] == [
         build_world(config.robot).timestep_note]
     assert not [line for line in lines if line.startswith("warning:")]
+
+
+@pytest.mark.parametrize("timestep", ["0", "-0.01"])
+def test_a_timestep_that_is_not_positive_is_refused_naming_the_file(tmp_path, timestep):
+    overrides, path = _model(tmp_path, timestep)
+    with pytest.raises(InputError, match=f"^{path}: timestep {timestep} s: expected a positive"):
+        build_world(compose(overrides).robot)

@@ -120,13 +120,14 @@ class World:
         the slider); `source` names the model in errors. The workspace and acceleration limit
         default to the model's (see `FORCE_SHARE`).
         """
-        self.model = model
+        self.model, self.source = model, source
         # The executor steps whole 60 Hz frames: a step that does not divide the frame is
         # replaced (`frame_timestep`), the model's integrator kept.
         self.model_timestep = float(model.opt.timestep)
+        if not self.model_timestep > 0.0:
+            raise self._error(f"timestep {self.model_timestep:g} s: expected a positive one")
         model.opt.timestep = frame_timestep(self.model_timestep)
         self.data = mujoco.MjData(model)
-        self.source = source
         slider_id = self._joint(slider, mujoco.mjtJoint.mjJNT_SLIDE, "slide")
         hinge_id = self._joint(hinge, mujoco.mjtJoint.mjJNT_HINGE, "hinge")
         if model.nv != 2:

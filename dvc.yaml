@@ -54,6 +54,7 @@ stages:
     - demo.length_m
     - demo.rescale
     - demo.rescale_to_m
+    - feasibility
     - robot
     outs:
     - outputs/demo
@@ -83,6 +84,9 @@ stages:
     - demo.rescale_to_m
     - demo.demonstrator.length_m
     - robot
+    - feasibility
+    - demo.path
+    - demo.demonstrator.pumps
     outs:
     - outputs/ingest
     - outputs/trials/0

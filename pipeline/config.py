@@ -39,6 +39,9 @@ from stages.options import (
 from stages.robot import RobotSettings
 from stages.vocabulary import SLOWEST_C, InputError
 
+# The synthetic demonstrator's choices of pumps: a count, or the fewest the robot allows.
+AUTO_PUMPS = "auto"
+PUMPS = (1, 2, AUTO_PUMPS)
 POSITIVE_OR_INF = bounded(Bound(0.0, low_open=True, infinite_allowed=True))
 FRACTION = bounded(Bound(0.0, 1.0))  # [0, 1]
 
@@ -47,7 +50,9 @@ FRACTION = bounded(Bound(0.0, 1.0))  # [0, 1]
 class DemonstratorConfig:
     """The synthetic human demonstrator (`stages.ingest.demonstrator`)."""
 
-    pumps: int = field(metadata=bounded(Bound(1.0, 2.0)))
+    # 1, 2, or "auto": the fewest whose swing-up the robot's hand allows (checked by hand:
+    # OmegaConf has no unions, and an Enum would record the counts as names).
+    pumps: Any
     length_m: float = field(metadata=POSITIVE)
     hand_range_m: float = field(metadata=POSITIVE)
     balance_after_s: float = field(metadata=NON_NEGATIVE)
@@ -77,6 +82,13 @@ class VideoConfig:
     min_area_px: int = field(metadata=at_least(1))
     max_lost_fraction: float = field(metadata=FRACTION)
     max_distance_variation: float = field(metadata=POSITIVE)
+
+
+@dataclass
+class FeasibilityConfig:
+    """The check of a demonstration against the robot's hand (`stages.ingest.feasibility`)."""
+
+    work_share: float = field(metadata=SHARE)
 
 
 @dataclass
@@ -263,6 +275,7 @@ class Config:
     balance: BalanceConfig
     smoothing: SmoothingConfig
     success: SuccessConfig
+    feasibility: FeasibilityConfig
 
     def as_dict(self) -> dict[str, Any]:
         """The config as plain nested dicts (what summary.json and MLflow params carry)."""
@@ -363,6 +376,9 @@ def _experiment_relations(config: Config, node: str = "") -> None:
         if getattr(robot.hand, name) is None and not robot.path:
             _refuse(f"robot.hand.{name}", None,
                     "a value > 0 (null, the model's own, needs a model file robot.path)")
+    pumps = demo.demonstrator.pumps
+    if pumps not in PUMPS or isinstance(pumps, bool | float):
+        _refuse("demo.demonstrator.pumps", pumps, "1, 2 or auto (the fewest the robot allows)")
     if demo.rescale and (demo.path or demo.video.path) and demo.length_m is None:
         _refuse("demo.length_m", None, "the length [m] of the pendulum in demo.path or "
                 "demo.video.path to rescale its swing-up (demo.rescale)")

@@ -58,7 +58,9 @@ DEMONSTRATE = Step(
     "demonstrate", reads=(), writes=("demo",),
     params=("seed", "capture", "demo.path", "demo.balance_path", "demo.demonstrator",
             "demo.video", "smoothing.swing", "demo.length_m", "demo.rescale",
-            "demo.rescale_to_m",  # a video's swing-up is checked as ingestion will see it
+            "demo.rescale_to_m",  # a swing-up is checked as ingestion will see it (a video's;
+            # pumps=auto: the designed one that fits the robot's hand)
+            "feasibility",
             "robot"),  # the designed swing-up ends inside `capture`; `robot`: §5's pendulum
 )
 INGEST = Step(
@@ -66,7 +68,8 @@ INGEST = Step(
     params=("capture.angle_rad", "capture.velocity_rad_s", "smoothing.swing",
             "smoothing.balance", "model.hand_from", "demo.length_m", "demo.rescale",
             "demo.rescale_to_m", "demo.demonstrator.length_m",
-            "robot"),  # a demonstration is rescaled to the robot's pendulum
+            "robot",  # a demonstration is rescaled to the robot's pendulum
+            "feasibility", "demo.path", "demo.demonstrator.pumps"),  # the warning's line
 )
 TRIAL_STEPS = (
     Step("fit",

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from mlflow_runs import running_server
 
 from pipeline.config import Config, compose
 from pipeline.pause import PAUSE_ENV
@@ -96,3 +97,10 @@ def job(config, tmp_path_factory) -> tuple[Path, dict]:
     folder = tmp_path_factory.mktemp("job")
     summary = run_trials(config, folder)
     return folder, summary
+
+
+@pytest.fixture(scope="module")
+def mlflow_server(tmp_path_factory):
+    """A real `mlflow server` on 127.0.0.1 for a module's tests: its URI and artifact folder."""
+    with running_server(tmp_path_factory.mktemp("server")) as server:
+        yield server

@@ -21,11 +21,11 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-import test_tracking_reliability as tracking_tests
 import yaml
 from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 from hydra.utils import instantiate
+from mlflow_runs import check_job_runs, parent_runs
 from runs import numbers, processes, read_summary, sweep_summaries
 
 from pipeline.config import compose
@@ -38,7 +38,6 @@ CLUSTER = PROJECT_ROOT / ".ci" / "slurm-cluster"
 CANNOT = 3  # .ci/slurm-cluster's exit status when this machine cannot run a cluster
 
 # The tracking tests' real MLflow server (a module-scoped fixture: one server for this module).
-mlflow_server = tracking_tests.mlflow_server
 
 
 def needs(plugin: str, extra: str) -> pytest.MarkDecorator:
@@ -237,8 +236,8 @@ def test_slurm_sweep_on_a_real_cluster_loses_nothing(slurm_cluster, mlflow_serve
     summaries = sweep_summaries(sweep)
     assert sorted(summaries) == SLURM_SEEDS
     for summary in summaries.values():
-        tracking_tests._check_job_runs(uri, "slurm", summary)
-    assert len(tracking_tests._parents(uri, "slurm")) == len(SLURM_SEEDS)
+        check_job_runs(uri, "slurm", summary)
+    assert len(parent_runs(uri, "slurm")) == len(SLURM_SEEDS)
     # Submitit's folders: the array's sbatch script (ARRAYID/) and one per task (ARRAYID_TASK/,
     # the ids slurmctld gave), each holding the task's log and result.
     submitit = sweep / ".submitit"

@@ -20,13 +20,20 @@ import subprocess
 import sys
 import threading
 import time
-import urllib.request
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
 import yaml
+from mlflow_runs import (
+    ENV,
+    check_job_runs,
+    child_runs,
+    mlflow_client,
+    parent_runs,
+    sqlite_uri,
+    store_runs,
+)
 from runs import free_port
 
 from pipeline.config import compose
@@ -34,9 +41,6 @@ from pipeline.pause import PAUSE_ENV
 from pipeline.project import PROJECT_ROOT
 from stages.vocabulary import InputError
 
-MLFLOW = Path(sys.executable).with_name("mlflow")
-SERVER_START_S = 120
-ENV = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
 PAUSED_S = 900  # a job reaches its pause point in well under a minute on an idle machine
 
 
@@ -66,137 +70,8 @@ def _lines(text: str) -> list[str]:
             if line.strip() and " INFO mlflow." not in line]
 
 
-def _sqlite(folder: Path) -> str:
-    """A SQLite tracking URI in `folder` (the store does not exist yet)."""
-    return f"sqlite:///{folder / 'mlflow.db'}"
-
-
-def _client(uri: str) -> Any:
-    """An MlflowClient on `uri`."""
-    from mlflow import MlflowClient
-
-    return MlflowClient(tracking_uri=uri)
-
-
-def _runs(uri: str, experiment: str, query: str = "") -> list[Any]:
-    """Every run of the experiment matching the filter, whatever its status."""
-    from mlflow.entities import ViewType
-
-    client = _client(uri)
-    found = client.get_experiment_by_name(experiment)
-    if found is None:
-        return []
-    return client.search_runs([found.experiment_id], query, run_view_type=ViewType.ALL,
-                              max_results=10_000)
-
-
-def _parents(uri: str, experiment: str) -> list[Any]:
-    """The parent (job) runs of the experiment."""
-    return [r for r in _runs(uri, experiment) if "mlflow.parentRunId" not in r.data.tags]
-
-
-def _children(uri: str, experiment: str, parent_id: str) -> list[Any]:
-    """The nested (trial) runs of one parent run."""
-    return _runs(uri, experiment, f"tags.mlflow.parentRunId = '{parent_id}'")
-
-
-def _numeric(value: Any) -> bool:
-    """Whether a summary value is logged as a metric (numbers and booleans, not None)."""
-    return isinstance(value, bool | int | float)
-
-
-def _expected_points(summary: dict) -> tuple[int, list[int]]:
-    """Metric points the parent run and each trial run should hold, from summary.json alone."""
-    trials = summary["trials"]
-    per_trial = [sum(_numeric(v) for k, v in t.items() if k != "trial") for t in trials]
-    curves = sum(_numeric(v) and not isinstance(v, bool)
-                 for t in trials for k, v in t.items() if k != "trial")
-    verdict = 2 + (summary["trials_to_success"] is not None)  # success, trials_run, (to_success)
-    return verdict + curves, per_trial
-
-
-def _points(uri: str, run: Any) -> int:
-    """Metric points stored for a run (every step of every key)."""
-    client = _client(uri)
-    return sum(len(client.get_metric_history(run.info.run_id, key)) for key in run.data.metrics)
-
-
-def _artifacts(uri: str, run_id: str, path: str | None = None) -> set[str]:
-    """Every artifact file of a run, as paths relative to its artifact root."""
-    client = _client(uri)
-    found = set()
-    for item in client.list_artifacts(run_id, path):
-        found |= _artifacts(uri, run_id, item.path) if item.is_dir else {item.path}
-    return found
-
-
-def _check_job_runs(uri: str, experiment: str, summary: dict) -> tuple[int, int, int]:
-    """Assert the job's one FINISHED parent and its trials hold everything the summary says.
-
-    Returns the counts checked: parent runs, nested runs, metric points.
-    """
-    parents = [r for r in _parents(uri, experiment)
-               if r.data.tags.get("config_digest") == summary["config_digest"]]
-    assert len(parents) == 1, [p.info.status for p in parents]
-    parent = parents[0]
-    assert parent.info.status == "FINISHED"
-    parent_points, trial_points = _expected_points(summary)
-    assert _points(uri, parent) == parent_points
-    assert {"summary.json", "figures/learning.png"} <= _artifacts(uri, parent.info.run_id)
-    children = sorted(_children(uri, experiment, parent.info.run_id),
-                      key=lambda r: int(r.data.tags["trial"]))
-    assert [int(c.data.tags["trial"]) for c in children] == [t["trial"] for t in summary["trials"]]
-    for child, trial, points in zip(children, summary["trials"], trial_points, strict=True):
-        assert child.info.status == "FINISHED"
-        assert child.data.metrics["max_height"] == pytest.approx(trial["max_height"])
-        assert _points(uri, child) == points
-        assert {"trial.png", "record.npz", "evaluation.json"} <= _artifacts(uri, child.info.run_id)
-    return 1, len(children), parent_points + sum(trial_points)
-
-
 # ---------------------------------------------------------------------------------------------
 # A real tracking server
-
-
-@pytest.fixture(scope="module")
-def mlflow_server(tmp_path_factory) -> Iterator[tuple[str, Path]]:
-    """A real `mlflow server` on 127.0.0.1 with a temporary SQLite backend and artifact folder."""
-    folder = tmp_path_factory.mktemp("server")
-    port = free_port()
-    uri = f"http://127.0.0.1:{port}"
-    artifacts = folder / "artifacts"
-    with open(folder / "server.log", "w") as log:
-        server = subprocess.Popen(
-            [str(MLFLOW), "server", "--host", "127.0.0.1", "--port", str(port), "--workers", "1",
-             "--backend-store-uri", _sqlite(folder), "--artifacts-destination", str(artifacts)],
-            cwd=folder, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-            env={**ENV, "MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false"},
-        )
-        try:
-            _wait_healthy(uri, server, folder / "server.log")
-            yield uri, artifacts
-        finally:
-            os.killpg(server.pid, signal.SIGTERM)
-            try:
-                server.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                os.killpg(server.pid, signal.SIGKILL)
-                server.wait()
-
-
-def _wait_healthy(uri: str, server: subprocess.Popen, log: Path) -> None:
-    """Wait until the server answers /health with OK; fail if it exits or takes too long."""
-    deadline = time.monotonic() + SERVER_START_S
-    while True:
-        assert server.poll() is None, log.read_text()[-2000:]
-        try:
-            with urllib.request.urlopen(f"{uri}/health", timeout=1) as response:
-                if response.read() == b"OK":
-                    return
-        except OSError:
-            pass
-        assert time.monotonic() < deadline, "mlflow server did not start"
-        time.sleep(0.5)
 
 
 @pytest.mark.slow
@@ -210,7 +85,7 @@ def test_job_logs_to_a_real_mlflow_server_and_a_rerun_is_skipped(mlflow_server, 
     elapsed = time.monotonic() - started
     assert status == 0, err
     summary = json.loads((tmp_path / "job" / "summary.json").read_text())
-    parents, nested, points = _check_job_runs(uri, "server", summary)
+    parents, nested, points = check_job_runs(uri, "server", summary)
     # The artifacts went through the server into its artifact folder, not beside the job.
     assert [p.name for p in artifacts.rglob("*.json")].count("summary.json") == 1
     print(f"\nserver job: {elapsed:.1f} s, {parents} parent, {nested} nested runs, "
@@ -218,10 +93,10 @@ def test_job_logs_to_a_real_mlflow_server_and_a_rerun_is_skipped(mlflow_server, 
 
     status, out, err = _app([*args, f"hydra.run.dir={tmp_path}/again"])
     assert status == 0, err
-    parent_id = _parents(uri, "server")[0].info.run_id
+    parent_id = parent_runs(uri, "server")[0].info.run_id
     skip = [line for line in _lines(out) if line.startswith("skip ")]
     assert len(skip) == 1 and f"{uri}/#/experiments/" in skip[0] and parent_id in skip[0]
-    assert len(_parents(uri, "server")) == 1
+    assert len(parent_runs(uri, "server")) == 1
     assert not (tmp_path / "again").exists()
 
 
@@ -343,7 +218,7 @@ def test_a_signal_inside_a_deferred_block_arrives_when_it_ends():
                                     pytest.param(signal.SIGINT, marks=pytest.mark.slow)])
 def test_signal_mid_trial_leaves_no_run_and_no_files(tmp_path, signum):
     """MLflow is written only after the trials: a job stopped after trial 1 leaves nothing."""
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     out = tmp_path / "outputs"
     marker = tmp_path / "trial_done"
     proc = _start_paused([f"hydra.run.dir={out}/job", f"tracking.uri={uri}",
@@ -355,33 +230,33 @@ def test_signal_mid_trial_leaves_no_run_and_no_files(tmp_path, signum):
     assert list(out.iterdir()) == []  # neither the job folder nor its staging folder
     # The tracking worker may or may not have created the store meanwhile (whole, if it did:
     # its creation holds signals back); either way it holds no run.
-    assert _runs(uri, "sig") == []
+    assert store_runs(uri, "sig") == []
 
 
 @pytest.mark.slow
 def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path):
     """SIGTERM once the parent run exists: every run ends KILLED or FINISHED, never RUNNING;
     the re-run is not skipped (nothing FINISHED) and leaves one FINISHED parent."""
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     out = tmp_path / "outputs"
     args = [f"tracking.uri={uri}", "tracking.experiment=log", "tracking.rerun=false", "seed=0"]
     marker = tmp_path / "logging"
     proc = _start_paused([f"hydra.run.dir={out}/job", *args], "logging", marker)
     _wait_paused(proc, marker)
     # The job waits between store calls, so this process may read the store now.
-    [parent] = _parents(uri, "log")
+    [parent] = parent_runs(uri, "log")
     assert parent.info.status == "RUNNING"
-    assert [c.info.status for c in _children(uri, "log", parent.info.run_id)] == ["FINISHED"]
+    assert [c.info.status for c in child_runs(uri, "log", parent.info.run_id)] == ["FINISHED"]
     proc.send_signal(signal.SIGTERM)
     _assert_interrupted(proc, signal.SIGTERM)
-    runs = _runs(uri, "log")
+    runs = store_runs(uri, "log")
     assert {r.info.status for r in runs} <= {"KILLED", "FINISHED"}
-    assert [r.info.status for r in _parents(uri, "log")] == ["KILLED"]
+    assert [r.info.status for r in parent_runs(uri, "log")] == ["KILLED"]
     assert list(out.iterdir()) == []
 
     status, _, err = _app([f"hydra.run.dir={out}/again", *args])
     assert status == 0, err
-    assert sorted(r.info.status for r in _parents(uri, "log")) == ["FINISHED", "KILLED"]
+    assert sorted(r.info.status for r in parent_runs(uri, "log")) == ["FINISHED", "KILLED"]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -391,18 +266,18 @@ def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path
 @pytest.mark.slow
 def test_rerun_of_a_sweep_runs_only_the_missing_jobs(tmp_path):
     """Seed 0 finished; the sweep seed=0,1 skips it (one line, where it is) and runs seed 1."""
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     args = [f"tracking.uri={uri}", "tracking.experiment=rerun", "tracking.rerun=false",
             "trials.max=1"]
     status, _, err = _app(["-m", f"hydra.sweep.dir={tmp_path}/first", *args, "seed=0"])
     assert status == 0, err
-    [first] = _parents(uri, "rerun")
+    [first] = parent_runs(uri, "rerun")
     status, out, err = _app(["-m", f"hydra.sweep.dir={tmp_path}/second", *args, "seed=0,1"])
     assert status == 0, err
     skips = [line for line in _lines(out) if line.startswith("skip ")]
     assert len(skips) == 1 and "seed0" in skips[0] and first.info.run_id in skips[0], out
     assert str(next((tmp_path / "first").glob("0_*"))) in skips[0]  # the earlier job folder
-    parents = _parents(uri, "rerun")
+    parents = parent_runs(uri, "rerun")
     assert sorted(p.data.tags["seed"] for p in parents) == ["0", "1"]
     assert {p.info.status for p in parents} == {"FINISHED"}
     assert [p.name[:2] for p in (tmp_path / "second").glob("*_*")] == ["1_"]
@@ -410,17 +285,17 @@ def test_rerun_of_a_sweep_runs_only_the_missing_jobs(tmp_path):
 
 def test_a_run_of_other_code_is_not_reused(tmp_path):
     """The same config finished with other code (code_digest tag) runs again: no skip line."""
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     args = [f"tracking.uri={uri}", "tracking.experiment=code", "tracking.rerun=false",
             "trials.max=1"]
     status, _, err = _app([f"hydra.run.dir={tmp_path}/first", *args])
     assert status == 0, err
-    [first] = _parents(uri, "code")
-    _client(uri).set_tag(first.info.run_id, "code_digest", "0123456789abcdef")
+    [first] = parent_runs(uri, "code")
+    mlflow_client(uri).set_tag(first.info.run_id, "code_digest", "0123456789abcdef")
     status, out, err = _app([f"hydra.run.dir={tmp_path}/second", *args])
     assert status == 0, err
     assert not [line for line in _lines(out) if line.startswith("skip ")], out
-    assert len(_parents(uri, "code")) == 2
+    assert len(parent_runs(uri, "code")) == 2
 
 
 @pytest.mark.slow
@@ -428,7 +303,7 @@ def test_dvc_report_stage_logs_a_config_once(tmp_path):
     """`python -m pipeline.dvc_report` twice on the same outputs: one parent run."""
     from pipeline.steps.sequence import run_trials
 
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     config = compose(["trials.max=1", f"tracking.uri={uri}", "tracking.experiment=dvc",
                       "tracking.rerun=false"])
     (tmp_path / "params.yaml").write_text(yaml.safe_dump(config.as_dict(), sort_keys=False))
@@ -441,7 +316,7 @@ def test_dvc_report_stage_logs_a_config_once(tmp_path):
     skips = [line for line in _lines(out) if line.startswith("skip ")]
     assert len(skips) == 1 and str(tmp_path / "outputs") in skips[0], out
     summary = json.loads((tmp_path / "outputs" / "summary.json").read_text())
-    _check_job_runs(uri, "dvc", summary)
+    check_job_runs(uri, "dvc", summary)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -452,7 +327,7 @@ def test_dvc_report_stage_logs_a_config_once(tmp_path):
 def test_eight_joblib_workers_on_one_fresh_sqlite_store_lose_nothing(tmp_path):
     """8 workers, 8 seeds, one new SQLite store: every run, metric point and artifact is there,
     and the store was created once, before the workers started."""
-    uri = _sqlite(tmp_path)
+    uri = sqlite_uri(tmp_path)
     started = time.monotonic()
     status, out, err = _app([
         "-m", f"hydra.sweep.dir={tmp_path}/sweep", "hydra/launcher=joblib",
@@ -465,9 +340,9 @@ def test_eight_joblib_workers_on_one_fresh_sqlite_store_lose_nothing(tmp_path):
     assert "UserWarning" not in err  # a failing Hydra callback is only a warning
     summaries = [json.loads(p.read_text()) for p in (tmp_path / "sweep").glob("*/summary.json")]
     assert sorted(s["config"]["seed"] for s in summaries) == list(range(8))
-    counts = [_check_job_runs(uri, "par", s) for s in summaries]
+    counts = [check_job_runs(uri, "par", s) for s in summaries]
     parents, nested, points = (sum(c) for c in zip(*counts, strict=True))
-    assert parents == len(_parents(uri, "par")) == 8
-    assert nested + parents == len(_runs(uri, "par"))
+    assert parents == len(parent_runs(uri, "par")) == 8
+    assert nested + parents == len(store_runs(uri, "par"))
     print(f"\n8 workers: {elapsed:.0f} s, {parents} parent runs, {nested} nested runs, "
           f"{points} metric points")

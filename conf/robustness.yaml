@@ -4,6 +4,11 @@
 #   python -m pipeline.robustness plants=10 seed=1 n_jobs=2 large.plants=0
 #   python -m pipeline.robustness '+learners.nonparametric=["model=nonparametric","adjust=c"]'
 # (a learner's overrides are quoted strings: Hydra reads an unquoted `=` inside a list as an error)
+#   python -m pipeline.robustness mode=sensitivity n_jobs=2   # one parameter at a time
+# draws: plants drawn from `ranges` (below); sensitivity: the benchmark of `sensitivity`, each
+# parameter varied alone around the first learner configuration's robot, that learner and the
+# 8-trial baseline on every value (writes outputs/sensitivity/ unless --out)
+mode: draws
 plants: 50  # plants drawn
 seed: 0  # the draws, and each plant's job seed (demonstration and vision noise), derive from it
 n_jobs: -1  # worker processes over plants and methods; -1: one per core
@@ -50,3 +55,24 @@ large:
   trials: 100
   population: 10
   elites: 3
+# The sensitivity benchmark (mode=sensitivity; docs/robustness.md#sensitivity), in the style of
+# RealAIGym's robustness leaderboard: each criterion varies one plant parameter over its values,
+# every other one nominal (the learner configuration's robot), and the learner keeps its
+# nominal assumptions (the estimator's pendulum, the balance weights, the servo's feed-forward
+# mass). Success: within `trials`; the score is the mean of the criteria's success fractions.
+sensitivity:
+  seeds: 2  # job seeds seed, seed + 1, ... on every value
+  # The disturbance's kick, this long after the balance controller took over: after the
+  # catch's own excursion of the hand (about 0.7 s on the robot); success for it is the
+  # pendulum still balanced over the trial's last second (`stages.evaluate.balanced_at_end`).
+  kick_at_s: 2.0
+  values:  # scales multiply the robot's values; servo_lag_s and vision_delay_s are absolute (s)
+    length_scale: [0.5, 0.67, 0.83, 1.0, 1.17, 1.33, 1.5]  # the rod (the tip at its end)
+    tip_mass_scale: [0.5, 0.67, 0.83, 1.0, 1.17, 1.33, 1.5]
+    friction_scale: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]  # the hinge's dry friction
+    damping_scale: [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]  # the hinge's viscous damping
+    hand_mass_scale: [0.5, 0.67, 0.83, 1.0, 1.17, 1.33, 1.5]  # the servo's feed-forward keeps 1
+    servo_lag_s: [0.0, 0.005, 0.01, 0.015, 0.02, 0.03, 0.04]
+    vision_delay_s: [0.06, 0.08, 0.1, 0.12, 0.14, 0.16, 0.18]
+    vision_noise_scale: [0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]  # angle and position noise
+    kick_rad_s: [0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0]  # added to theta_dot at kick_at_s

@@ -19,6 +19,7 @@ controller and the estimator's pendulum come from the trials so far as the learn
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,11 +31,12 @@ from pipeline.config import Config, plain
 from pipeline.steps.fit import balance_policy, estimator_length
 from pipeline.steps.layout import TRIAL_SEED, rng_for
 from pipeline.steps.sequence import DEMONSTRATE, INGEST
-from stages.evaluate import evaluate_trial
+from stages.evaluate import balanced_at_end, evaluate_trial
 from stages.execute import execute
 from stages.execute.world import build_world
 from stages.fit import ROW_COLUMNS, fit_servo, training_rows
 from stages.plan import adjusted_target, target_knots
+from stages.robot import DisturbanceSettings
 from stages.vocabulary import Plan
 
 CEM_SEED = 3  # stream of the seed for the candidates' draws (steps: 1 demonstration, 2 trials)
@@ -59,11 +61,14 @@ def next_distribution(candidates: np.ndarray, costs: np.ndarray, std: np.ndarray
     return elite.mean(axis=0), settings.std_smoothing * spread + (1 - settings.std_smoothing) * std
 
 
-def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
+def cem_search(config: Config, job: Path, settings: CemSettings,
+               disturbance: DisturbanceSettings | None = None) -> dict:
     """Run the search in `job` (demonstration and ingested files); its trials and result.
 
     Returns `trials_to_success` (None if no trial succeeded) and one entry per real trial:
-    trial, generation, success, outcome, max_height, cost.
+    trial, generation, success, outcome, max_height, cost. With a `disturbance`, the
+    successful trial is run once more with it (the same inputs and noise), and
+    `disturbed_balanced_at_end` says whether it was still balanced at its end.
     """
     job = Path(job)
     DEMONSTRATE.run(config, job)  # the learner's own first steps, from the one sequence
@@ -106,7 +111,13 @@ def cem_search(config: Config, job: Path, settings: CemSettings) -> dict:
                            "success": evaluation.success, "outcome": evaluation.outcome,
                            "max_height": evaluation.max_height, "cost": evaluation.cost})
             if evaluation.success:
-                return {"trials_to_success": k, "trials": trials}
+                result: dict = {"trials_to_success": k, "trials": trials}
+                if disturbance is not None:
+                    pushed = execute(dataclasses.replace(robot, disturbance=disturbance), accel,
+                                     balance, run, rng_for(config, TRIAL_SEED, k), world)
+                    result["disturbed_balanced_at_end"] = balanced_at_end(
+                        pushed, judge.success_angle)
+                return result
             costs.append(evaluation.cost)
         if len(costs) == settings.population:
             mean, std = next_distribution(candidates, np.array(costs), std, settings)

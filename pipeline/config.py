@@ -14,7 +14,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
-from enum import Enum
+from enum import Enum, StrEnum
 from pathlib import Path
 from typing import Any
 
@@ -299,10 +299,49 @@ class LargeBudgetConfig:
     elites: int = field(metadata=at_least(1))
 
 
+class StudyMode(StrEnum):
+    """What `python -m pipeline.robustness` runs: plants drawn from the ranges, or one plant
+    parameter varied at a time (the sensitivity benchmark)."""
+
+    draws = "draws"
+    sensitivity = "sensitivity"
+
+
+@dataclass
+class SensitivityValues:
+    """The sensitivity benchmark's criteria: each one's values, every other parameter nominal
+    (an empty list skips the criterion). Scales and absolute values as in `PlantRanges`;
+    `kick_rad_s`: the disturbance, an impulse on the balancing pendulum's theta_dot."""
+
+    length_scale: list[float] = field(metadata=POSITIVE)
+    tip_mass_scale: list[float] = field(metadata=NON_NEGATIVE)
+    friction_scale: list[float] = field(metadata=NON_NEGATIVE)
+    damping_scale: list[float] = field(metadata=NON_NEGATIVE)
+    hand_mass_scale: list[float] = field(metadata=POSITIVE)
+    servo_lag_s: list[float] = field(metadata=NON_NEGATIVE)
+    vision_delay_s: list[float] = field(metadata=NON_NEGATIVE)
+    vision_noise_scale: list[float] = field(metadata=POSITIVE)
+    kick_rad_s: list[float]
+
+    def as_items(self) -> list[tuple[str, list[float]]]:
+        """(criterion, values) of every criterion that has values, in the config's order."""
+        return [(f.name, getattr(self, f.name)) for f in fields(self) if getattr(self, f.name)]
+
+
+@dataclass
+class SensitivityConfig:
+    """The sensitivity benchmark (conf/robustness.yaml `sensitivity`, `mode=sensitivity`)."""
+
+    seeds: int = field(metadata=at_least(1))  # job seeds per value: seed, seed + 1, ...
+    kick_at_s: float = field(metadata=NON_NEGATIVE)  # the kick's time after the take-over
+    values: SensitivityValues
+
+
 @dataclass
 class RobustnessConfig:
     """The robustness study over drawn plants (the composed conf/robustness.yaml)."""
 
+    mode: StudyMode
     plants: int = field(metadata=at_least(1))
     seed: int = field(metadata=at_least(0))
     n_jobs: int
@@ -311,6 +350,7 @@ class RobustnessConfig:
     learners: dict[str, list[str]]
     cem: CemConfig
     large: LargeBudgetConfig
+    sensitivity: SensitivityConfig
 
     def as_dict(self) -> dict[str, Any]:
         """The study's config as plain nested dicts (what robustness.json carries)."""
@@ -355,6 +395,10 @@ def _experiment_relations(config: Config, node: str = "") -> None:
     if lwr.bandwidths is not None and len(lwr.bandwidths) != len(LwrInput):
         _refuse("model.lwr.bandwidths", lwr.bandwidths,
                 f"{len(LwrInput)} entries ({', '.join(LwrInput)})")
+    kicks = robot.disturbance
+    if len(kicks.kicks_rad_s) != len(kicks.times_s):
+        _refuse("robot.disturbance.kicks_rad_s", kicks.kicks_rad_s,
+                f"one kick per time of robot.disturbance.times_s ({len(kicks.times_s)})")
     if len(config.balance.q) != 4:
         _refuse("balance.q", config.balance.q, "4 entries (theta, theta_dot, x, x_dot)")
     _check_search("adjust", adjust.strategy, adjust.initial)
@@ -389,6 +433,8 @@ def _study_relations(study: RobustnessConfig, node: str = "") -> None:
         _refuse("n_jobs", study.n_jobs, "-1 (all cores) or a count >= 1")
     if not study.learners:
         _refuse("learners", {}, "at least one learner configuration (name: [overrides])")
+    if study.mode == StudyMode.sensitivity and not study.sensitivity.values.as_items():
+        _refuse("sensitivity.values", {}, "values for at least one criterion")
 
 
 # The relations of each schema a config is validated against (whole, or one node of it).

@@ -19,6 +19,7 @@ Writes `robustness.json` (the study's config, every plant's drawn parameters and
 trials) and `robustness.md` with `robustness.png` into `--out` (default outputs/robustness),
 built in a staging folder and moved into place whole. OVERRIDEs are Hydra overrides of
 conf/robustness.yaml, e.g. `plants=10 n_jobs=2`; a bad value stops with one line, exit 2.
+`mode=sensitivity` runs the sensitivity benchmark instead (`pipeline.sensitivity`).
 """
 
 from __future__ import annotations
@@ -37,13 +38,23 @@ import numpy as np
 
 from pipeline import io
 from pipeline.cem import CemSettings, cem_search
-from pipeline.config import Config, RobustnessConfig, compose, compose_robustness
+from pipeline.config import (
+    Config,
+    PlantRanges,
+    RobustnessConfig,
+    StudyMode,
+    compose,
+    compose_robustness,
+)
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.machine import describe, machine
 from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, code_digest, project_commit
 from pipeline.report import table as markdown_table
-from pipeline.steps.sequence import run_trials
+from pipeline.steps.layout import trial_dir
+from pipeline.steps.sequence import STEPS, run_trials
+from stages.evaluate import balanced_at_end
+from stages.robot import DisturbanceSettings
 from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
@@ -53,7 +64,9 @@ LARGE = "cem_large"
 
 @dataclass(frozen=True)
 class Plant:
-    """One drawn plant: its index, its job seed and the drawn value of every range."""
+    """One plant: its index, its job seed and its value of every range (drawn, or nominal but
+    one in the sensitivity benchmark, `pipeline.sensitivity`); the parameters with defaults
+    are the benchmark's only, the draws keep them nominal."""
 
     index: int
     seed: int
@@ -63,10 +76,26 @@ class Plant:
     servo_lag_s: float
     vision_delay_s: float
     vision_noise_scale: float
+    damping_scale: float = 1.0
+    hand_mass_scale: float = 1.0  # the hand's own; the servo's feed-forward keeps the nominal
+    # A push on the learned swing-up's balancing (`run_task`), not a change of the robot the
+    # learner learns on: 0, none.
+    kick_rad_s: float = 0.0
+    kick_at_s: float = 0.0  # after the balance controller takes over
 
     def parameters(self) -> dict[str, float]:
-        """The drawn values by range name."""
-        return {k: v for k, v in dataclasses.asdict(self).items() if k not in ("index", "seed")}
+        """The values of the draws' ranges by range name."""
+        return {name: getattr(self, name) for name in DRAWN}
+
+    def disturbance(self) -> DisturbanceSettings | None:
+        """The kick as `robot.disturbance` (None: no kick)."""
+        if not self.kick_rad_s:
+            return None
+        return DisturbanceSettings(times_s=[self.kick_at_s], kicks_rad_s=[self.kick_rad_s])
+
+
+# The parameters the draws mode draws (conf/robustness.yaml `ranges`), in their order.
+DRAWN = tuple(f.name for f in dataclasses.fields(PlantRanges))
 
 
 def draw_plants(study: RobustnessConfig) -> list[Plant]:
@@ -87,15 +116,19 @@ def apply_plant(config: Config, plant: Plant) -> Config:
     if robot.path:
         raise InputError(f"config robot.path = {robot.path!r}: plants are drawn "
                          "around the robot built from conf/robot, expected null")
-    p, v = robot.pendulum, robot.vision
+    p, v, hand, servo = robot.pendulum, robot.vision, robot.hand, robot.servo
     pendulum = dataclasses.replace(p, rod_length_m=p.rod_length_m * plant.length_scale,
                                    tip_mass_kg=p.tip_mass_kg * plant.tip_mass_scale,
-                                   frictionloss_nm=p.frictionloss_nm * plant.friction_scale)
+                                   frictionloss_nm=p.frictionloss_nm * plant.friction_scale,
+                                   damping_nms=p.damping_nms * plant.damping_scale)
     vision = dataclasses.replace(v, delay_s=plant.vision_delay_s,
                                  angle_noise_rad=v.angle_noise_rad * plant.vision_noise_scale,
                                  position_noise_m=v.position_noise_m * plant.vision_noise_scale)
-    robot = dataclasses.replace(robot, pendulum=pendulum, vision=vision,
-                                servo=dataclasses.replace(robot.servo, lag_s=plant.servo_lag_s))
+    # The servo's feed-forward is the robot's controller: it keeps the mass it was set up for.
+    assumed = hand.mass_kg if servo.feedforward_mass_kg is None else servo.feedforward_mass_kg
+    servo = dataclasses.replace(servo, lag_s=plant.servo_lag_s, feedforward_mass_kg=assumed)
+    hand = dataclasses.replace(hand, mass_kg=hand.mass_kg * plant.hand_mass_scale)
+    robot = dataclasses.replace(robot, pendulum=pendulum, vision=vision, hand=hand, servo=servo)
     # §5: the balancing data are recorded with the robot's own pendulum.
     human = dataclasses.replace(config.demo.demonstrator,
                                 balance_length_m=pendulum.effective_length_m)
@@ -134,16 +167,38 @@ class Task:
 
 
 def run_task(task: Task) -> dict:
-    """Run one method on one plant in a temporary folder; its trials to success and trials."""
+    """Run one method on one plant in a temporary folder; its trials to success and trials
+    (and with the plant's kick whether the successful trial withstands it, `_learn`)."""
     config = apply_plant(task.config, task.plant)
     with tempfile.TemporaryDirectory(prefix="swingup-robustness-") as folder:
+        disturbance = task.plant.disturbance()
         if task.cem is not None:
-            return cem_search(config, Path(folder), task.cem)
-        summary = run_trials(config, Path(folder))
+            result = cem_search(config, Path(folder), task.cem, disturbance)
+        else:
+            result = _learn(config, Path(folder), disturbance)
+    if disturbance is not None:
+        result.setdefault("disturbed_balanced_at_end", None)  # None: no success to push
+    return result
+
+
+def _learn(config: Config, job: Path, disturbance: DisturbanceSettings | None) -> dict:
+    """The learner's trials in `job`; with a `disturbance`, its successful trial run once
+    more with it (`disturbed_balanced_at_end`: still balanced at the end)."""
+    summary = run_trials(config, job)
     keys = ("trial", "kind", "success", "outcome", "max_height", "alpha1", "alpha2",
             "delta_theta", "c")
-    return {"trials_to_success": summary["trials_to_success"],
-            "trials": [{k: t[k] for k in keys} for t in summary["trials"]]}
+    result = {"trials_to_success": summary["trials_to_success"],
+              "trials": [{k: t[k] for k in keys} for t in summary["trials"]]}
+    k = summary["trials_to_success"]
+    if disturbance is not None and k is not None:
+        # The execute step again on the successful trial's plan, balance policy, estimator
+        # and noise: only the kicks differ (its record is replaced; the job is temporary).
+        pushed = dataclasses.replace(config, robot=dataclasses.replace(
+            config.robot, disturbance=disturbance))
+        STEPS["execute"].run(pushed, job, k)
+        record = io.load_record(trial_dir(job, k) / "record.npz")
+        result["disturbed_balanced_at_end"] = balanced_at_end(record, config.success.angle_rad)
+    return result
 
 
 def tasks(study: RobustnessConfig, configs: dict[str, Config], plants: list[Plant]) -> list[Task]:
@@ -163,19 +218,24 @@ def workers(n_jobs: int) -> int:
     return (os.cpu_count() or 1) if n_jobs == -1 else n_jobs
 
 
-def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
-    """Every method on every plant, in parallel over a process pool; the study's results."""
+def run_tasks(todo: list[Task], n_jobs: int, description: str) -> tuple[list[dict], float]:
+    """Every task's result, in order, over a process pool with a progress bar; the wall time."""
     # joblib is needed only to run a study, not to draw plants or report results (tests).
     from joblib import Parallel, delayed
 
-    plants = draw_plants(study)
-    todo = tasks(study, configs, plants)
     begin = time.perf_counter()
     # joblib's generator yields the results in order as they come: the bar moves as jobs end.
-    pending = Parallel(n_jobs=workers(study.n_jobs), return_as="generator")(
+    pending = Parallel(n_jobs=workers(n_jobs), return_as="generator")(
         delayed(run_task)(t) for t in todo)
-    results = list(progress(pending, "robustness jobs", total=len(todo)))
-    wall = time.perf_counter() - begin
+    results = list(progress(pending, description, total=len(todo)))
+    return results, time.perf_counter() - begin
+
+
+def run_study(study: RobustnessConfig, configs: dict[str, Config]) -> dict:
+    """Every method on every plant, in parallel over a process pool; the study's results."""
+    plants = draw_plants(study)
+    todo = tasks(study, configs, plants)
+    results, wall = run_tasks(todo, study.n_jobs, "robustness jobs")
     by_plant: dict[int, dict] = {p.index: {} for p in plants}
     for task, result in zip(todo, results, strict=True):
         by_plant[task.plant.index][task.method] = result
@@ -368,10 +428,18 @@ def main(argv: list[str] | None = None) -> None:
                                      description=__doc__.splitlines()[0])
     parser.add_argument("overrides", nargs="*",
                         help="Hydra overrides of conf/robustness.yaml, e.g. plants=10 n_jobs=2")
-    parser.add_argument("--out", type=Path, default=PROJECT_ROOT / "outputs" / "robustness")
+    parser.add_argument("--out", type=Path, help="the output folder (default "
+                        "outputs/robustness, with mode=sensitivity outputs/sensitivity)")
     args = parser.parse_args(argv)
     study = compose_robustness(args.overrides)
     configs = learner_configs(study)  # every learner configuration checked before anything runs
+    if study.mode == StudyMode.sensitivity:
+        # Imported here: pipeline.sensitivity builds on this module.
+        from pipeline.sensitivity import run_benchmark
+
+        run_benchmark(study, configs, args.out or PROJECT_ROOT / "outputs" / "sensitivity")
+        return
+    args.out = args.out or PROJECT_ROOT / "outputs" / "robustness"
     with interruptible():
         results = run_study(study, configs)
         write_outputs(results, args.out)

@@ -36,6 +36,8 @@ class ServoSettings:
     kv: float = field(metadata=POSITIVE)
     lag_s: float = field(metadata=NON_NEGATIVE)
     force_limit_n: float | None = field(metadata=POSITIVE)
+    # The hand mass the built robot's feed-forward assumes (null: hand.mass_kg, the hand's own).
+    feedforward_mass_kg: float | None = field(metadata=POSITIVE)
 
 
 @dataclass
@@ -81,6 +83,15 @@ class EstimatorSettings:
 
 
 @dataclass
+class DisturbanceSettings:
+    """Impulses on the balancing pendulum: `times_s[i]` after the balance controller takes
+    over, its angular velocity theta_dot jumps by `kicks_rad_s[i]` (empty lists: none)."""
+
+    times_s: list[float] = field(metadata=NON_NEGATIVE)
+    kicks_rad_s: list[float]
+
+
+@dataclass
 class RobotSettings:
     """The whole robot: built from these values, or a user's MJCF file (`path`)."""
 
@@ -95,3 +106,4 @@ class RobotSettings:
     pendulum: PendulumSettings
     vision: VisionSettings
     estimator: EstimatorSettings
+    disturbance: DisturbanceSettings

@@ -20,6 +20,7 @@ servo:
   kv: 70.0
   lag_s: 0.015
   force_limit_n: null  # actuator force limit; null: twice what the acceleration limit needs
+  feedforward_mass_kg: null  # the hand mass the feed-forward assumes; null: hand.mass_kg
 pendulum:
   rod_length_m: 0.31
   rod_mass_kg: 0.05
@@ -55,3 +56,9 @@ estimator:
   # their velocity estimate at the transition is too fast, and the balance controller does
   # not take over a pendulum inside the capture region.
   hand_from: encoders
+disturbance:
+  # Impulses on the pendulum while the balance controller runs (the sensitivity benchmark's
+  # disturbance criterion, docs/robustness.md): at each time after it took over [s], the first
+  # physics step at or after it adds the kick to theta_dot [rad/s]. Empty: none.
+  times_s: []
+  kicks_rad_s: []

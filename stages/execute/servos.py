@@ -33,22 +33,26 @@ class HandServo(ABC):
         its constants and MuJoCo's arrays costs half what a method's attribute lookups do.
         """
 
-    def frame(self, accel: float, seen_after: int) -> tuple[float, float]:
+    def frame(self, accel: float, seen_after: int,
+              kicks: dict[int, float] | None = None) -> tuple[float, float]:
         """Track a constant commanded acceleration over one 60 Hz frame of physics steps.
 
         Returns the true (theta, x) after physics step `seen_after` (1 to substeps) of the
-        frame: what the camera sees then (see `vision_timing`).
+        frame: what the camera sees then (see `vision_timing`). `kicks` maps a physics step
+        of the frame (1 to substeps) to a jump of the hinge's velocity (qvel) just before it.
         """
         world = self.world
         model, data = world.model, world.data
-        qpos, ctrl = data.qpos, data.ctrl
-        slider_q, _, hinge_q, _, actuator = world.addresses()
+        qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+        slider_q, _, hinge_q, hinge_v, actuator = world.addresses()
         sign, upright = world.sign, world.upright
         # The loop keeps the reference and MuJoCo's arrays in locals: it runs every physics step.
         h, limit, step, control = world.timestep, world.workspace, mujoco.mj_step, self.control
         half_h2, h_accel = 0.5 * h * h * accel, h * accel
         position, velocity = self.position, self.velocity
         for substep in range(1, world.substeps + 1):
+            if kicks and substep in kicks:
+                qvel[hinge_v] += kicks[substep]  # an impulse: the state mj_step integrates
             ctrl[actuator] = control(accel, position, velocity)
             step(model, data)
             position += h * velocity + half_h2
@@ -66,8 +70,10 @@ class MassServo(HandServo):
     """The built robot's servo: PD plus feed-forward of the hand's own mass (not the load)."""
 
     def __init__(self, world: World, robot: RobotSettings) -> None:
-        """Gains and the hand's mass from the robot config."""
-        self.mass = robot.hand.mass_kg  # before the control law is made (HandServo)
+        """Gains and the hand's mass (as the feed-forward assumes it) from the robot config."""
+        assumed = robot.servo.feedforward_mass_kg
+        # Set before the control law is made (HandServo).
+        self.mass = robot.hand.mass_kg if assumed is None else assumed
         super().__init__(world, robot)
 
     def controller(self) -> Callable[[float, float, float], float]:

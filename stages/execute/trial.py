@@ -12,13 +12,32 @@ from stages.execute.servos import MassServo, ModelServo
 from stages.execute.settings import ExecutionSettings
 from stages.execute.vision import vision_timing
 from stages.execute.world import World, build_world, pendulum_length
-from stages.robot import RobotSettings
+from stages.robot import DisturbanceSettings, RobotSettings
 from stages.task import in_capture_region
 from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
 
 # After the open-loop motion, if the balance controller has not taken over, the hand is
 # brought to rest at the centre by a critically damped reference (rad/s).
 PARK_BANDWIDTH = 4.0
+
+
+def kick_schedule(disturbance: DisturbanceSettings, first_step: int, timestep: float,
+                  sign: float) -> dict[int, float]:
+    """Physics step (counted from the trial's start) -> the jump of the hinge's qvel before it:
+    each kick at the first step at or after its time after the take-over at `first_step`."""
+    schedule: dict[int, float] = {}
+    for time_s, kick in zip(disturbance.times_s, disturbance.kicks_rad_s, strict=True):
+        # The tolerance keeps a time on a step's start (0.5 s at 1/600 s) on that step.
+        step = first_step + math.ceil(time_s / timestep - 1e-9)
+        schedule[step] = schedule.get(step, 0.0) + sign * kick  # theta_dot = sign * qvel
+    return schedule
+
+
+def frame_kicks(schedule: dict[int, float], frame: int, substeps: int) -> dict[int, float]:
+    """The kicks of one frame by its physics step (1 to substeps), as `HandServo.frame` takes."""
+    first = frame * substeps
+    return {step - first + 1: kick for step, kick in schedule.items()
+            if first <= step < first + substeps}
 
 
 def execute(
@@ -59,6 +78,7 @@ def execute(
     hand_accel = np.zeros(n_frames)
     mode = np.zeros(n_frames, dtype=np.int8)
     switch = -1
+    kicks: dict[int, float] = {}  # robot.disturbance, scheduled once the balance controller runs
     limit = world.workspace - 1e-3
 
     # All frames' vision noise in one draw: the same numbers, in the same order, as one draw
@@ -93,6 +113,7 @@ def execute(
                 and in_capture_region(estimated[k], settings.capture_angle,
                                       settings.capture_velocity)):
             switch = k
+            kicks = kick_schedule(robot.disturbance, k * world.substeps, world.timestep, sign)
         if switch >= 0:
             state = estimated[k].copy()
             # wrap_angle in plain floats (the same arithmetic as numpy's remainder).
@@ -112,7 +133,8 @@ def execute(
         u = min(max(float(u), lowest), highest)
         commands.set(k, u)
         velocity_before = world.hand_velocity()
-        seen_by_frame.append(servo.frame(u, seen_after))
+        seen_by_frame.append(servo.frame(
+            u, seen_after, frame_kicks(kicks, k, world.substeps) if kicks else None))
         hand_accel[k] = accel = (world.hand_velocity() - velocity_before) / FRAME_DT
         if hand_motion is not commands:
             hand_motion.set(k, accel)

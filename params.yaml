@@ -16,6 +16,7 @@ robot:
     kv: 70.0
     lag_s: 0.015
     force_limit_n: null
+    feedforward_mass_kg: null
   pendulum:
     rod_length_m: 0.31
     rod_mass_kg: 0.05
@@ -36,6 +37,9 @@ robot:
     accel_noise: 4.0
     angular_accel_noise: 4.0
     hand_from: encoders
+  disturbance:
+    times_s: []
+    kicks_rad_s: []
 demo:
   name: one_pump
   path: null

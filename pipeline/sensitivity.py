@@ -145,8 +145,9 @@ def figure(results: dict, path: Path) -> None:
                label=f"target score {TARGET_SCORE:g}")
     ax.set_xticks(range(len(criteria)), criteria, rotation=20, fontsize=8)
     ax.set_ylabel("success fraction (values × seeds)")
-    ax.set_ylim(0, 1.05)
-    ax.legend(fontsize=8, loc="lower left")
+    ax.set_ylim(0, 1.3)  # the legend's row above the bars
+    ax.set_yticks(np.linspace(0, 1, 6))
+    ax.legend(fontsize=8, loc="upper center", ncols=len(methods) + 1)
     io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 

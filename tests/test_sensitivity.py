@@ -16,6 +16,7 @@ from pipeline.config import StudyMode, compose, compose_robustness
 from pipeline.robustness import CEM, apply_plant, main
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
+from stages.evaluate import balanced_at_end
 from stages.execute import execute
 from stages.execute.trial import frame_kicks, kick_schedule
 from stages.robot import DisturbanceSettings
@@ -121,6 +122,30 @@ def test_a_kick_jumps_the_pendulums_velocity_at_its_time(config, caught):
     jump = kicked.true_states[at + 1, 1] - plain.true_states[at + 1, 1]
     assert jump == pytest.approx(2.0, abs=0.1)
     assert np.abs(kicked.true_states[at + 1:, 0] - plain.true_states[at + 1:, 0]).max() > 0.05
+
+
+def test_balanced_at_the_end_means_never_fallen_and_upright_at_the_end(config, caught):
+    """The job's success counts; so does a 1 rad excursion after the catch that comes back;
+    not a loop caught again, an end outside the success angle, or the hand at the limit."""
+    record = pushed(config, caught, [], [])
+    angle = config.success.angle_rad
+    assert balanced_at_end(record, angle)
+    start, n = record.switch_frame + 60, record.true_states.shape[0]
+
+    def with_theta(path: np.ndarray):
+        """The record with theta replaced from 1 s after the take-over on."""
+        states = record.true_states.copy()
+        states[start:, 0] = path
+        return dataclasses.replace(record, true_states=states)
+
+    bump = np.sin(np.linspace(0, np.pi, n - start)) ** 2  # 0 -> 1 -> 0
+    assert balanced_at_end(with_theta(1.0 * bump), angle)
+    assert not balanced_at_end(with_theta(np.minimum(2 * np.pi * bump * 2, 2 * np.pi)), angle)
+    assert not balanced_at_end(with_theta(np.linspace(0, 0.5, n - start)), angle)
+    at_limit = record.at_limit.copy()
+    at_limit[-5] = True
+    assert not balanced_at_end(dataclasses.replace(record, at_limit=at_limit), angle)
+    assert not balanced_at_end(dataclasses.replace(record, switch_frame=-1), angle)
 
 
 def test_a_kick_lands_on_the_first_physics_step_at_or_after_its_time():

@@ -33,14 +33,16 @@ def balanced_seconds(record: TrialRecord, success_angle: float) -> float:
 
 
 def balanced_at_end(record: TrialRecord, success_angle: float, window_s: float = 1.0) -> bool:
-    """Whether the balance controller took over and, over the trial's last `window_s`, the
-    pendulum stayed within `success_angle` of upright with the hand off the workspace limit
-    (a disturbed pendulum counts even if a kick took it out of that band for a while)."""
+    """Whether the balance controller took over, the pendulum never fell after that (always
+    within a quarter turn of upright: a loop caught again is no balance) and over the trial's
+    last `window_s` it stayed within `success_angle` of upright with the hand off the
+    workspace limit (a kick may take it out of that band for a while)."""
     if record.switch_frame < 0:
         return False
-    last = max(record.switch_frame, record.true_states.shape[0] - int(round(window_s / FRAME_DT)))
-    theta = wrap_angle(record.true_states[last:, 0])
-    return bool(np.all(np.abs(theta) < success_angle) and not record.at_limit[last:].any())
+    theta = np.abs(wrap_angle(record.true_states[record.switch_frame:, 0]))
+    last = max(0, theta.size - int(round(window_s / FRAME_DT)))
+    return bool(theta.max() < np.pi / 2 and np.all(theta[last:] < success_angle)
+                and not record.at_limit[record.switch_frame + last:].any())
 
 
 def went_over_the_top(record: TrialRecord, capture_angle: float) -> bool:

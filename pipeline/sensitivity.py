@@ -25,9 +25,10 @@ from pipeline import io
 from pipeline.cem import CemSettings
 from pipeline.config import Config, RobustnessConfig
 from pipeline.machine import describe, machine
+from pipeline.plants import Plant
 from pipeline.project import code_digest, project_commit
 from pipeline.report import table as markdown_table
-from pipeline.robustness import CEM, Plant, Task, run_tasks, workers
+from pipeline.robustness import CEM, Task, run_tasks, workers
 
 # Issue 11's target for the default learner's score.
 TARGET_SCORE = 0.9

@@ -11,7 +11,8 @@ import pytest
 
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import compose_robustness
-from pipeline.robustness import CEM, LARGE, apply_plant, draw_plants, learner_configs, main
+from pipeline.plants import apply_plant, draw_plants
+from pipeline.robustness import CEM, LARGE, learner_configs, main
 from stages.vocabulary import InputError
 
 

@@ -13,7 +13,8 @@ import pytest
 
 from pipeline import io, settings
 from pipeline.config import StudyMode, compose, compose_robustness
-from pipeline.robustness import CEM, apply_plant, main
+from pipeline.plants import apply_plant
+from pipeline.robustness import CEM, main
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
 from stages.evaluate import balanced_at_end

@@ -191,8 +191,9 @@ def markdown(results: dict) -> str:
         f"controller took over. Success: a trial within the budget balanced for the learner's "
         f"`success.hold_s` (its own criterion); for the disturbance, the method learns on "
         f"the nominal robot and its successful trial is run again with the kick (the same "
-        f"plan, balance policy and noise), which must still be balanced over its last second "
-        f"(within `success.angle_rad`, the hand off the limit); a criterion's fraction is "
+        f"plan, balance policy and noise), which must still be balanced at its end (never a "
+        f"quarter turn from upright after the take-over, and over its last second within "
+        f"`success.angle_rad`, the hand off the limit); a criterion's fraction is "
         f"over its values and seeds, the score their mean "
         f"(target for the default learner: {TARGET_SCORE:g}).",
         f"Run {results['date']} at commit {results['commit'] or 'unknown'} on "

@@ -51,9 +51,8 @@ feasibility:
   # the robot gives, and demo.demonstrator.pumps=auto takes the fewest pumps that fit: the
   # hand's acceleration limit must keep this share of the work the demonstrated hand does on
   # the pendulum (its accelerations clipped at the limit), and its travel must fit the
-  # workspace. On dm_control's cart-pole (4.5 m/s^2; recorded with noise, seeds 0-5) the
-  # one-pump demonstration keeps 0.44-0.51 and never learns, the hardest two-pump one
-  # 0.55-0.62 and learns on trial 3, demo=two_pump's 0.70-0.74 and learns on trial 2.
+  # workspace. The share lies between what demonstrations that never learn keep and what
+  # those that learn keep (docs/own-robot.md, "Can the robot follow the demonstration?").
   work_share: 0.65
 
 success:

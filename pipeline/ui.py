@@ -17,8 +17,6 @@ import sqlite3
 import subprocess
 import sys
 import time
-import urllib.error
-import urllib.request
 from pathlib import Path, PurePosixPath
 from urllib.parse import urlparse
 from urllib.request import url2pathname
@@ -26,7 +24,7 @@ from urllib.request import url2pathname
 from pipeline.config import compose
 from pipeline.errors import exit_on_input_error, interruptible
 from pipeline.project import PROJECT_ROOT
-from pipeline.tracking.store import default_store, sqlite_path
+from pipeline.tracking.store import check_server, default_store, sqlite_path
 from stages.vocabulary import InputError
 
 ARTIFACTS = "mlartifacts"  # the artifact folder beside the store (pipeline.tracking.store)
@@ -102,10 +100,9 @@ def _wait_until_healthy(base: str, server: subprocess.Popen) -> None:
             raise InputError(f"mlflow server exited with status {server.returncode} before "
                              "answering (its output is above)")
         try:
-            with urllib.request.urlopen(f"{base}/health", timeout=2) as response:
-                if response.read(8).strip() == b"OK":
-                    return
-        except (urllib.error.URLError, OSError):
+            check_server(base, timeout_s=2.0)
+            return
+        except InputError:  # not answering OK yet
             pass
         time.sleep(0.5)  # polling a server that is starting: it cannot tell us when it is up
     raise InputError(f"mlflow server did not answer {base}/health in {START_TIMEOUT_S:.0f} s")

@@ -68,18 +68,18 @@ def _log_files(client, run_id: str, paths: list[Path], artifact_path: str | None
 
 @contextlib.contextmanager
 def _run(client, experiment_id: str, name: str, tags: dict[str, str],
-         times: tuple[float, float] | None = None) -> Iterator[str]:
+         times: tuple[float | None, float | None] = (None, None)) -> Iterator[str]:
     """A run as a block, yielding its id: FINISHED at the end, FAILED on an error, KILLED on
     SIGINT/SIGTERM, never left RUNNING.
 
     `times` are the wall-clock (Unix) start and end of what the run stands for, where known;
-    else the run spans its own logging. Signals are held while the run is created and while
+    None is the run's own creation or ending. Signals are held while the run is created and while
     it is ended, so a run never escapes both and no signal lands inside those store calls (see
     `_store_call`).
     """
     from mlflow.tracking.context.registry import resolve_tags  # user and source, as start_run
 
-    start_ms, end_ms = (None, None) if times is None else (int(1000 * t) for t in times)
+    start_ms, end_ms = (None if t is None else int(1000 * t) for t in times)
     run = _store_call(client.create_run, experiment_id, start_time=start_ms,
                       tags=resolve_tags(tags), run_name=name)
     run_id = run.info.run_id
@@ -163,8 +163,8 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
     where = Path(job_dir or job).resolve()
     recorded = rrd is not None
     parent_tags = {**tags, NOTE: job_description(summary, where, recorded, bool(trial_times))}
-    parent_times = (started, time.time()) if started is not None else None
-    with _run(client, experiment_id, job_name(config), parent_tags, parent_times) as parent_id:
+    # The job's run ends when its logging ends (None: set_terminated's own time).
+    with _run(client, experiment_id, job_name(config), parent_tags, (started, None)) as parent_id:
         _log_batch(client, parent_id, params, metrics)
         for trial in summary["trials"]:
             k = trial["trial"]
@@ -172,7 +172,7 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
             child_tags = {**_trial_tags(trial, tags), "mlflow.parentRunId": parent_id,
                           NOTE: trial_description(trial, where, recorded, k in trial_times)}
             with _run(client, experiment_id, trial_title(trial), child_tags,
-                      trial_times.get(k)) as child_id:
+                      trial_times.get(k, (None, None))) as child_id:
                 child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}
                 _log_batch(client, child_id, child_params, trial_metrics(trial))
                 _log_files(client, child_id, [folder / name for name in TRIAL_FILES])

@@ -79,6 +79,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
     world = build_world(stage_settings.robot(config))
     run, judge = stage_settings.execution(config), stage_settings.evaluation(config)
     records, rows = [], np.empty((0, len(ROW_COLUMNS)))
+    smoothing = stage_settings.trial_smoothing(config)
     limit = world.accel_limit  # the robot's (a user's model gives its own)
     rng = rng_for(config, CEM_SEED)
     std = np.full(mean.size, settings.sigma)
@@ -100,7 +101,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
             k = len(trials) + 1
             record = execute(robot, accel, balance, run, rng_for(config, TRIAL_SEED, k), world)
             records.append(record)
-            rows = np.vstack([rows, training_rows(record, k, config.model.trial_smoothing,
+            rows = np.vstack([rows, training_rows(record, k, smoothing,
                                                   config.model.after_plan_s,
                                                   _row_hand(config))])
             candidate = Plan(kind="cem", accel=accel, states=target.states, target=target,

@@ -35,6 +35,7 @@ from stages.options import (
     ModelKind,
     Strategy,
     TaskParameter,
+    TrialSmoother,
 )
 from stages.robot import RobotSettings
 from stages.vocabulary import SLOWEST_C, InputError
@@ -138,7 +139,9 @@ class ModelConfig:
     kind: ModelKind
     angle_at: AngleAt  # Eq. 1 (parametric)
     window_frames: int = field(metadata=at_least(1))  # Eq. 1 (parametric)
-    trial_smoothing: float = field(metadata=POSITIVE)
+    trial_smoother: TrialSmoother
+    trial_smoothing: float = field(metadata=POSITIVE)  # the spline's penalty
+    trial_jerk_psd: list[float] = field(metadata=POSITIVE)  # white_jerk: (theta, x)
     after_plan_s: float = field(metadata=NON_NEGATIVE)
     hand_from: ModelHand
     auto_residual_ratio: float = field(metadata=bounded(Bound(1.0)))
@@ -434,6 +437,8 @@ def _experiment_relations(config: Config, node: str = "") -> None:
     if lwr.bandwidths is not None and len(lwr.bandwidths) != len(LwrInput):
         _refuse("model.lwr.bandwidths", lwr.bandwidths,
                 f"{len(LwrInput)} entries ({', '.join(LwrInput)})")
+    if len(config.model.trial_jerk_psd) != 2:
+        _refuse("model.trial_jerk_psd", config.model.trial_jerk_psd, "2 entries (theta, x)")
     kicks = robot.disturbance
     if len(kicks.kicks_rad_s) != len(kicks.times_s):
         _refuse("robot.disturbance.kicks_rad_s", kicks.kicks_rad_s,

@@ -113,6 +113,15 @@ def reward(config: Config) -> Eq6Weights:
                       transition=_in_state_order(p.transition_weights))
 
 
+def trial_smoothing(config: Config) -> fit.TrialSmoothing:
+    """How the robot's trials are smoothed into the task model's training rows; the camera's
+    noise is the robot's own (`robot.vision`)."""
+    m, vision = config.model, config.robot.vision
+    return fit.TrialSmoothing(smoother=plain(m.trial_smoother), lam=m.trial_smoothing,
+                              jerk_psd=tuple(m.trial_jerk_psd),
+                              noise_sd=(vision.angle_noise_rad, vision.position_noise_m))
+
+
 def local_model(config: Config) -> fit.LocalModelSettings:
     """The nonparametric model's settings."""
     m = config.model.lwr

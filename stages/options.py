@@ -30,6 +30,13 @@ class ModelHand(StrEnum):
     auto = "auto"
 
 
+class TrialSmoother(StrEnum):
+    """How a robot trial's vision measurements are smoothed into training rows."""
+
+    spline = "spline"
+    white_jerk = "white_jerk"
+
+
 class LocalForm(StrEnum):
     """The local model of locally weighted regression: affine in u, or linear in all inputs."""
 

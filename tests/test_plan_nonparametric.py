@@ -43,7 +43,8 @@ def lwr_model(database):
     """The nonparametric model fitted to it, bandwidths by cross-validation."""
     from pipeline.config import compose
 
-    return fit_nonparametric(database, local_model_settings(compose(["model=nonparametric"])))
+    config = compose(["model=nonparametric"])
+    return fit_nonparametric(database, local_model_settings(config), str(config.model.angle_at))
 
 
 def test_cross_validated_model_reports_its_bandwidths(lwr_model, database):

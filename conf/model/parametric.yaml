@@ -11,10 +11,13 @@ angle_at: mid_frame
 # Eq. 1 is regressed on sums over this many consecutive frames, so that its regressors come
 # from angles and exact commands instead of noisy estimated velocities (1 = one-step form).
 window_frames: 6
-# Smoothing penalty (scipy make_smoothing_spline `lam`) for the robot trials' states: heavier
-# smoothing shrinks the accelerations and biases a2 low, and even a slightly low a2 makes plans
-# overshoot. The window sums average the noise this light smoothing leaves.
+# The robot trials' states come from smoothing splines with this penalty (scipy
+# make_smoothing_spline `lam`): heavier smoothing shrinks the accelerations and biases a2
+# low, and even a slightly low a2 makes plans overshoot. The window sums average the noise
+# this light smoothing leaves. (white_jerk: see conf/model/nonparametric.yaml.)
+trial_smoother: spline
 trial_smoothing: 1.0e-6
+trial_jerk_psd: [1000.0, 1.0e4]  # white_jerk only
 # Seconds of the free swing after the plan (no balance controller) also kept as training data.
 after_plan_s: 0.0
 # The model's u: commands, the commanded hand acceleration, as in the paper (the model absorbs

@@ -41,9 +41,10 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     io.write_json(folder / "learner.json", learner)
     m = config.model
     residuals = previous["hand_residuals"]
+    smoothing = settings.trial_smoothing(config)
     if hand == "auto":  # decided on the first trial the robot ran
-        hand, measured = hand_source(record, m.trial_smoothing, m.after_plan_s,
+        hand, measured = hand_source(record, smoothing, m.after_plan_s,
                                      plain(m.angle_at), m.window_frames, m.auto_residual_ratio)
         residuals = [measured["commands"], measured["encoders"]]
-    rows = training_rows(record, k, m.trial_smoothing, m.after_plan_s, hand)
+    rows = training_rows(record, k, smoothing, m.after_plan_s, hand)
     write_database(folder / "database.npz", np.vstack([previous_db, rows]), hand, residuals)

@@ -29,6 +29,7 @@ from .rows import (
     THETA_NEXT,
     TRIAL,
     U_K,
+    TrialSmoothing,
     training_rows,
 )
 from .servo import fit_servo, plannable_servo
@@ -37,7 +38,8 @@ from .task_model import fit_task_model
 __all__ = [
     "FRAME", "HAND_SOURCES", "LWR_PERIODIC", "BandwidthSearch", "LocalModelSettings",
     "ROW_COLUMNS",
-    "THETA_DOT_K", "THETA_DOT_NEXT", "THETA_K", "THETA_NEXT", "TRIAL", "U_K", "affine_input",
+    "THETA_DOT_K", "THETA_DOT_NEXT", "THETA_K", "THETA_NEXT", "TRIAL", "TrialSmoothing", "U_K",
+    "affine_input",
     "balance_gain", "balance_system", "catch_hand_response", "eq1_regression_data",
     "eq1_residual", "fit_balance", "fit_nonparametric", "fit_parametric", "fit_servo",
     "fit_task_model", "hand_source", "linear_coefficients", "local_model", "lwr_data",

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from stages.fit.parametric import eq1_residual
-from stages.fit.rows import training_rows
+from stages.fit.rows import TrialSmoothing, training_rows
 from stages.vocabulary import TrialRecord
 
 HAND_SOURCES = ("commands", "encoders")  # what a training row's u can be
 
 
-def hand_source(record: TrialRecord, lam: float | None, after_plan_s: float, angle_at: str,
-                window: int, ratio: float) -> tuple[str, dict[str, float]]:
+def hand_source(record: TrialRecord, smoothing: TrialSmoothing, after_plan_s: float,
+                angle_at: str, window: int, ratio: float) -> tuple[str, dict[str, float]]:
     """What the task model's u is, chosen on the first trial: (source, both residuals).
 
     Beyond the paper (model.hand_from = auto): the paper's commanded acceleration unless
@@ -19,7 +19,7 @@ def hand_source(record: TrialRecord, lam: float | None, after_plan_s: float, ang
     absorb; then the encoders', the plan driving the hand through the identified servo
     (`stages.fit.fit_servo`). The residuals are in rad/s.
     """
-    residuals = {source: eq1_residual(training_rows(record, 1, lam, after_plan_s, source),
+    residuals = {source: eq1_residual(training_rows(record, 1, smoothing, after_plan_s, source),
                                       angle_at, window) for source in HAND_SOURCES}
     lagging = residuals["commands"] > ratio * residuals["encoders"]
     return ("encoders" if lagging else "commands"), residuals

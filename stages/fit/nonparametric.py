@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from stages.fit.parametric import model_angle
 from stages.fit.rows import THETA_DOT_K, THETA_DOT_NEXT, THETA_K, TRIAL, U_K
 from stages.vocabulary import LWR_INPUTS, TaskModel
 
@@ -38,14 +39,18 @@ class LocalModelSettings:
     local_form: str  # "control_affine" or "linear" (see `affine_input`)
 
 
-def lwr_data(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def lwr_data(rows: np.ndarray, angle_at: str) -> tuple[np.ndarray, np.ndarray]:
     """LWR inputs (theta, theta_dot, x, x_dot, u) and targets theta_dot[k+1] - theta_dot[k].
 
     The model predicts theta_dot[k+1] as theta_dot[k] plus the locally weighted estimate of
     the change, so that shrinking a local fit (ridge, oversmoothing) shrinks it towards "the
-    velocity stays" rather than towards the mean velocity of the neighbours.
+    velocity stays" rather than towards the mean velocity of the neighbours. The angle input
+    is taken where `angle_at` says (`stages.fit.model_angle`): a frame's change of velocity
+    comes from the forces over the frame, and in the fast upswing the angle moves by a tenth
+    of a radian within one.
     """
-    inputs = rows[:, THETA_K:U_K + 1]  # theta, theta_dot, x, x_dot, u: adjacent columns
+    inputs = rows[:, THETA_K:U_K + 1].copy()  # theta, theta_dot, x, x_dot, u: adjacent columns
+    inputs[:, 0] = model_angle(inputs[:, 0], inputs[:, 1], angle_at)
     return inputs, rows[:, THETA_DOT_NEXT] - rows[:, THETA_DOT_K]
 
 
@@ -54,7 +59,7 @@ def local_model(model: TaskModel, rows: np.ndarray) -> LocallyWeightedRegression
     # Imported here: stages.fit.lwr imports scikit-learn, slow to import and not needed for Eq. 1.
     from stages.fit.lwr import LocallyWeightedRegression
 
-    inputs, targets = lwr_data(rows)
+    inputs, targets = lwr_data(rows, model.angle_at)
     # JSON has no infinity: an input left out is stored as null.
     bandwidths = tuple(np.inf if model.bandwidths[name] is None else model.bandwidths[name]
                        for name in LWR_INPUTS)
@@ -80,12 +85,14 @@ def affine_input(local_form: str | None) -> int | None:
     raise ValueError(f"unknown local model form {local_form!r}")
 
 
-def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskModel:
-    """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7)."""
+def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings, angle_at: str
+                      ) -> TaskModel:
+    """§4: LWR bandwidths by cross-validation (or fixed), times the oversmoothing factor (§7),
+    on the angle taken where `angle_at` says (`lwr_data`)."""
     # Imported here: stages.fit.lwr imports scikit-learn, slow to import and not needed for Eq. 1.
     from stages.fit.lwr import tune_bandwidths
 
-    inputs, targets = lwr_data(rows)
+    inputs, targets = lwr_data(rows, angle_at)
     if settings.bandwidths is None:
         used = np.isin(LWR_INPUTS, settings.inputs)
         tuned, rmse = tune_bandwidths(inputs, targets, LWR_PERIODIC, settings.ridge,
@@ -95,7 +102,7 @@ def fit_nonparametric(rows: np.ndarray, settings: LocalModelSettings) -> TaskMod
     else:
         tuned, rmse = np.asarray(settings.bandwidths, dtype=float), None
     return TaskModel(
-        kind="nonparametric", alpha1=None, alpha2=None, n_frames=int(len(rows)),
+        kind="nonparametric", alpha1=None, alpha2=None, n_frames=int(len(rows)), angle_at=angle_at,
         cv_bandwidths=dict(zip(LWR_INPUTS, tuned.tolist(), strict=True)),
         bandwidths=dict(zip(LWR_INPUTS, (tuned * settings.oversmoothing).tolist(), strict=True)),
         cv_rmse=rmse, ridge=settings.ridge, cutoff=settings.cutoff,

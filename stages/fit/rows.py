@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from stages.ingest.rts_smoothing import smooth_white_jerk
 from stages.ingest.smoothing import smooth
 from stages.vocabulary import FRAME_DT, TrialRecord
 
@@ -15,7 +18,31 @@ ROW_COLUMNS = ("trial", "frame", "theta", "theta_dot", "x", "x_dot", "u", "theta
 TRIAL, FRAME, THETA_K, THETA_DOT_K, U_K, THETA_NEXT, THETA_DOT_NEXT = 0, 1, 2, 3, 6, 7, 8
 
 
-def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
+@dataclass(frozen=True)
+class TrialSmoothing:
+    """How a trial's vision measurements become states (conf/model `trial_smoother`).
+
+    "spline": smoothing splines with penalty `lam`; "white_jerk": the RTS smoother with a
+    white-jerk prior (`stages.ingest.rts_smoothing`), its spectral densities `jerk_psd` and
+    the camera's noise `noise_sd`, each for (theta, x).
+    """
+
+    smoother: str
+    lam: float | None
+    jerk_psd: tuple[float, float]
+    noise_sd: tuple[float, float]
+
+    def states(self, record: TrialRecord) -> np.ndarray:
+        """The trial's states at frame times, estimated offline from its vision measurements."""
+        t, (theta, x) = record.measured_t, record.measured.T
+        if self.smoother == "white_jerk":
+            return smooth_white_jerk(t, theta, x, record.t, self.jerk_psd, self.noise_sd)
+        if self.smoother == "spline":
+            return smooth(t, theta, x, at=record.t, lam=self.lam)[0]
+        raise ValueError(f"unknown trial smoother {self.smoother!r}")
+
+
+def training_rows(record: TrialRecord, trial: int, smoothing: TrialSmoothing,
                   after_plan_s: float = 0.0, hand_from: str = "commands") -> np.ndarray:
     """Regression rows from one trial's swing-up segment, as the robot itself observed it.
 
@@ -23,15 +50,16 @@ def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
     acceleration the hand really made over the frame (its joint sensors'; beyond the paper,
     see `fit_servo`).
 
-    States come from smoothing the trial's vision measurements offline (stamped at capture
-    time, so the delay drops out). Kept: open-loop frames before the balance controller took
-    over, not at the workspace limit, and inside the span the measurements cover, plus up to
+    States come from smoothing the trial's vision measurements offline (`smoothing`; they
+    are stamped at capture time, so the delay drops out). Kept: open-loop frames before the
+    balance controller took over, not at the workspace limit, and inside the span the
+    measurements cover, plus up to
     `after_plan_s` of the free swing after the plan when the balance controller never took
     over (the hand parking gently: the same region of states, other hand motions). Frames
     after the switch (or after the pendulum was lost) are left out: the balance controller's
     large commands are not followed by the hand, and they corrupt the fit.
     """
-    states_at = _smoothed_states(record, lam)
+    states_at = smoothing.states(record)
     if record.switch_frame >= 0:
         last = record.switch_frame
     else:
@@ -47,9 +75,3 @@ def training_rows(record: TrialRecord, trial: int, lam: float | None = 1e-6,
         states_at[keep + 1, 0], states_at[keep + 1, 1],
     ])
 
-
-def _smoothed_states(record: TrialRecord, lam: float | None) -> np.ndarray:
-    """The trial's states at frame times, estimated offline from its vision measurements."""
-    states, _ = smooth(record.measured_t, record.measured[:, 0], record.measured[:, 1],
-                       at=record.t, lam=lam)
-    return states

@@ -17,5 +17,5 @@ def fit_task_model(kind: str, rows: np.ndarray, angle_at: str = "mid_frame", win
     if kind == "parametric":
         return fit_parametric(rows, angle_at, window)
     if kind == "nonparametric" and local is not None:
-        return fit_nonparametric(rows, local)
+        return fit_nonparametric(rows, local, angle_at)
     raise ValueError(f"unknown model kind {kind!r}")

@@ -40,20 +40,25 @@ def eq1_theta_dot(model: TaskModel) -> ThetaDotModel:
 def lwr_theta_dot(model: TaskModel, rows: np.ndarray) -> ThetaDotModel:
     """The nonparametric model as a one-step predictor: theta_dot plus the LWR change (§4).
 
-    Its support is relative to the median support of the stored points (see `DataSupport`).
+    Its angle input is taken where the model was fitted (`stages.fit.lwr_data`); its support
+    is relative to the median support of the stored points (see `DataSupport`).
     """
     estimator = local_model(model, rows)
     typical = float(np.median(estimator.local_fit(estimator.X_).support))
+    lead = 0.5 * FRAME_DT if model.angle_at == "mid_frame" else 0.0
     query = np.empty((1, 5))
 
     def predict(state: np.ndarray, u: float) -> StepPrediction:
         """The LWR model's theta_dot[k+1] at (state, u), its gradient and relative support."""
         query[0, :4], query[0, 4] = state, u
+        query[0, 0] += lead * state[1]
         fit = estimator.local_fit(query)
+        # The angle input depends on theta_dot too (d input / d theta_dot = lead).
         grad = fit.gradient[0].copy()
-        grad[1] += 1.0
-        return (state[1] + fit.value[0], grad, float(fit.support[0]) / typical,
-                fit.support_gradient[0] / typical)
+        grad[1] += lead * grad[0] + 1.0
+        support_grad = fit.support_gradient[0] / typical
+        support_grad[1] += lead * support_grad[0]
+        return state[1] + fit.value[0], grad, float(fit.support[0]) / typical, support_grad
 
     return predict
 

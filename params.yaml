@@ -76,7 +76,11 @@ model:
   kind: parametric
   angle_at: mid_frame
   window_frames: 6
+  trial_smoother: spline
   trial_smoothing: 1.0e-06
+  trial_jerk_psd:
+  - 1000.0
+  - 10000.0
   after_plan_s: 0.0
   hand_from: auto
   auto_residual_ratio: 2.0

@@ -6,7 +6,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stages.ingest.rts_smoothing import smooth_white_jerk
 from stages.ingest.smoothing import smooth
 from stages.vocabulary import FRAME_DT, TrialRecord
 
@@ -36,6 +35,10 @@ class TrialSmoothing:
         """The trial's states at frame times, estimated offline from its vision measurements."""
         t, (theta, x) = record.measured_t, record.measured.T
         if self.smoother == "white_jerk":
+            # Imported here: filterpy is slow to import, and of the stages that read trial
+            # rows only the trial's smooths them.
+            from stages.ingest.rts_smoothing import smooth_white_jerk
+
             return smooth_white_jerk(t, theta, x, record.t, self.jerk_psd, self.noise_sd)
         if self.smoother == "spline":
             return smooth(t, theta, x, at=record.t, lam=self.lam)[0]
@@ -53,11 +56,11 @@ def training_rows(record: TrialRecord, trial: int, smoothing: TrialSmoothing,
     States come from smoothing the trial's vision measurements offline (`smoothing`; they
     are stamped at capture time, so the delay drops out). Kept: open-loop frames before the
     balance controller took over, not at the workspace limit, and inside the span the
-    measurements cover, plus up to
-    `after_plan_s` of the free swing after the plan when the balance controller never took
-    over (the hand parking gently: the same region of states, other hand motions). Frames
-    after the switch (or after the pendulum was lost) are left out: the balance controller's
-    large commands are not followed by the hand, and they corrupt the fit.
+    measurements cover, plus up to `after_plan_s` of the free swing after the plan when the
+    balance controller never took over (the hand parking gently: the same region of states,
+    other hand motions). Frames after the switch (or after the pendulum was lost) are left out:
+    the balance controller's large commands are not followed by the hand, and they corrupt
+    the fit.
     """
     states_at = smoothing.states(record)
     if record.switch_frame >= 0:
@@ -74,4 +77,3 @@ def training_rows(record: TrialRecord, trial: int, smoothing: TrialSmoothing,
         np.full(keep.size, trial), keep, states_at[keep], hand[keep],
         states_at[keep + 1, 0], states_at[keep + 1, 1],
     ])
-

@@ -130,27 +130,8 @@ stages:
   report:
     cmd: python -m pipeline.dvc_report
     deps:
-    - pipeline/__init__.py
-    - pipeline/colors.py
-    - pipeline/config.py
-    - pipeline/dvc_report.py
-    - pipeline/dvc_stages.py
-    - pipeline/errors.py
-    - pipeline/figures.py
-    - pipeline/io.py
-    - pipeline/job.py
-    - pipeline/pause.py
-    - pipeline/project.py
-    - pipeline/report
-    - pipeline/steps
-    - pipeline/tracking
-    - stages/__init__.py
-    - stages/bounds.py
-    - stages/ingest
-    - stages/options.py
-    - stages/robot.py
-    - stages/task.py
-    - stages/vocabulary.py
+    - pipeline
+    - stages
     - outputs/ingest/demonstration.npz
     - outputs/trials/1/evaluation.json
     - outputs/trials/2/evaluation.json

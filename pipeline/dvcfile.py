@@ -23,7 +23,7 @@ import yaml
 from pipeline import io
 from pipeline.config import Config, load_params
 from pipeline.dvc_stages import OUTPUTS, PARAMS, STAGES, TRIAL, UNROLLED_TRIALS
-from pipeline.project import PROJECT_ROOT, user_path
+from pipeline.project import CODE_FOLDERS, PROJECT_ROOT, user_path
 from pipeline.steps.sequence import DEMONSTRATE, PREVIOUS, THIS, Step
 
 PACKAGES = ("pipeline", "stages")  # the project's own code
@@ -149,12 +149,16 @@ def stage(name: str, steps: tuple[Step, ...], trial: bool) -> dict[str, Any]:
 
 
 def report_stage() -> dict[str, Any]:
-    """The dvc.yaml entry of the report: every trial's verdict in, uncached outputs out."""
+    """The dvc.yaml entry of the report: every trial's verdict in, uncached outputs out.
+
+    Its code is all of the project's: the summary records the digest of it (`code_digest`),
+    so a change anywhere changes the summary.
+    """
     verdicts = [data_path(f"trials/{k}/evaluation.json") for k in range(1, UNROLLED_TRIALS + 1)]
     uncached = {"cache": False}
     return {
         "cmd": f"python -m {REPORT_ENTRY}",
-        "deps": [*code_deps(REPORT_ENTRY), data_path("ingest/demonstration.npz"), *verdicts,
+        "deps": [*CODE_FOLDERS, data_path("ingest/demonstration.npz"), *verdicts,
                  data_path(f"trials/{UNROLLED_TRIALS}/learner.json")],
         "params": ["tracking"],
         "outs": [{data_path(p): uncached} for p in ("summary.json", "figures", "plots", "report")],

@@ -8,6 +8,7 @@ import subprocess
 from pathlib import Path
 
 PROJECT_ROOT = Path(__file__).resolve().parent.parent
+CODE_FOLDERS = ("pipeline", "stages")  # what `code_digest` hashes
 
 
 def user_path(path: str) -> Path:
@@ -34,7 +35,7 @@ def code_digest() -> str:
     code, the same config is a different experiment.
     """
     digest = hashlib.sha256()
-    for path in sorted(p for folder in ("pipeline", "stages")
+    for path in sorted(p for folder in CODE_FOLDERS
                        for p in (PROJECT_ROOT / folder).rglob("*.py")):
         digest.update(path.relative_to(PROJECT_ROOT).as_posix().encode() + b"\0")
         digest.update(path.read_bytes() + b"\0")

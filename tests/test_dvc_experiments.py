@@ -18,7 +18,7 @@ import pytest
 
 from pipeline.bench import copy_project
 from pipeline.dvcfile import PLOTS, report_stage
-from pipeline.project import PROJECT_ROOT
+from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
 
 BIN = Path(sys.executable).parent
 METRICS = Path("outputs/metrics.json")
@@ -97,6 +97,13 @@ def test_metrics_and_plot_files_are_not_git_ignored():
     ignored = subprocess.run(["git", "check-ignore", "--no-index", *files], cwd=PROJECT_ROOT,
                              capture_output=True, text=True)
     assert ignored.returncode == 1, f"git-ignored: {ignored.stdout}"  # 1: none ignored
+
+
+def test_the_report_depends_on_all_the_code_its_summary_records():
+    """The summary holds the digest of every file `code_digest` reads, so `dvc repro` after a
+    change to any of them rewrites it: a fresh clone's repro leaves dvc.lock as committed."""
+    deps = report_stage()["deps"]
+    assert set(CODE_FOLDERS) <= set(deps)
 
 
 @pytest.mark.slow

@@ -49,3 +49,11 @@ def describe(facts: dict) -> str:
     """One line naming a machine, e.g. `AMD EPYC, 2 cores, numpy X86_V3, OpenBLAS Haswell`."""
     return (f"{facts['cpu']}, {facts['cores']} cores, numpy {facts['simd']}, "
             f"OpenBLAS {'/'.join(facts['blas']) or 'not loaded'}")
+
+
+def run_line(results: dict) -> str:
+    """The sentence a study's report names its run by: date, commit, machine, wall time and
+    worker processes (the keys of the study's results)."""
+    return (f"Run {results['date']} at commit {results['commit'] or 'unknown'} on "
+            f"{describe(results['machine'])}: {results['wall_time_s']:.0f} s wall time on "
+            f"{results['workers']} worker processes.")

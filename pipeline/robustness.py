@@ -40,7 +40,7 @@ from pipeline import io
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import Config, RobustnessConfig, StudyMode, compose, compose_robustness
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
-from pipeline.machine import describe, machine
+from pipeline.machine import machine, run_line
 from pipeline.plants import Plant, apply_plant, draw_plants
 from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, code_digest, project_commit
@@ -321,9 +321,7 @@ def markdown(results: dict) -> str:
         f"with {study['large']['trials']} trials, population {study['large']['population']} "
         f"and {study['large']['elites']} elites, on the first "
         f"{min(study['large']['plants'], study['plants'])} plants).",
-        f"Run {results['date']} at commit {results['commit'] or 'unknown'} on "
-        f"{describe(results['machine'])}: {results['wall_time_s']:.0f} s wall time on "
-        f"{results['workers']} worker processes.",
+        run_line(results),
         summary_table(results),
         "![Success rate against trials, and trials to success](robustness.png)",
         "## Plants a learner configuration failed on",

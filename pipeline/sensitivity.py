@@ -24,7 +24,7 @@ import numpy as np
 from pipeline import io
 from pipeline.cem import CemSettings
 from pipeline.config import Config, RobustnessConfig
-from pipeline.machine import describe, machine
+from pipeline.machine import machine, run_line
 from pipeline.plants import Plant
 from pipeline.project import code_digest, project_commit
 from pipeline.report import table as markdown_table
@@ -196,9 +196,7 @@ def markdown(results: dict) -> str:
         f"`success.angle_rad`, the hand off the limit); a criterion's fraction is "
         f"over its values and seeds, the score their mean "
         f"(target for the default learner: {TARGET_SCORE:g}).",
-        f"Run {results['date']} at commit {results['commit'] or 'unknown'} on "
-        f"{describe(results['machine'])}: {results['wall_time_s']:.0f} s wall time on "
-        f"{results['workers']} worker processes.",
+        run_line(results),
         fractions,
         "![Success fraction per criterion, learner and baseline](sensitivity.png)",
         "## Trials to success (–: none within the budget)",

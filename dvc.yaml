@@ -39,10 +39,19 @@ stages:
     - pipeline/motion_cache.py
     - pipeline/pause.py
     - pipeline/project.py
-    - pipeline/settings.py
+    - pipeline/settings
     - pipeline/steps
     - pipeline/video_demo.py
-    - stages
+    - stages/__init__.py
+    - stages/bounds.py
+    - stages/errors.py
+    - stages/execute
+    - stages/fit
+    - stages/ingest
+    - stages/options.py
+    - stages/robot.py
+    - stages/task.py
+    - stages/vocabulary.py
     params:
     - seed
     - capture
@@ -69,9 +78,18 @@ stages:
     - pipeline/io.py
     - pipeline/pause.py
     - pipeline/project.py
-    - pipeline/settings.py
+    - pipeline/settings
     - pipeline/steps
-    - stages
+    - stages/__init__.py
+    - stages/bounds.py
+    - stages/errors.py
+    - stages/execute
+    - stages/fit
+    - stages/ingest
+    - stages/options.py
+    - stages/robot.py
+    - stages/task.py
+    - stages/vocabulary.py
     - outputs/demo
     params:
     - capture.angle_rad
@@ -103,7 +121,7 @@ stages:
       - pipeline/io.py
       - pipeline/pause.py
       - pipeline/project.py
-      - pipeline/settings.py
+      - pipeline/settings
       - pipeline/steps
       - stages
       - outputs/ingest/balancing.npz

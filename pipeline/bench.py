@@ -42,7 +42,6 @@ import yaml
 from threadpoolctl import threadpool_limits
 
 from pipeline import io
-from pipeline import settings as stage_settings
 from pipeline.config import Config, compose
 from pipeline.dvc_stages import STAGES as DVC_STAGES
 from pipeline.dvc_stages import UNROLLED_TRIALS
@@ -50,14 +49,20 @@ from pipeline.machine import describe, machine
 from pipeline.motion_cache import CACHE as MOTION_CACHE
 from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, project_commit
+from pipeline.settings.execute import execution as execution_settings
+from pipeline.settings.robot import robot as robot_settings
 from pipeline.steps.fit import fit
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
 from pipeline.steps.plan import planning_inputs
 from pipeline.steps.sequence import DEMONSTRATE, INGEST, TIMINGS, TRIAL_STEPS
-from stages.execute import execute
+from stages.execute.trial import execute
 from stages.execute.world import build_world
-from stages.fit import LWR_PERIODIC
-from stages.plan import PlannerSettings, adjusted_target, plan_problem, plan_swing_up, rollout
+from stages.fit.nonparametric import LWR_PERIODIC
+from stages.plan.problem import plan_problem
+from stages.plan.rollout import rollout
+from stages.plan.settings import PlannerSettings
+from stages.plan.swing_up import plan_swing_up
+from stages.plan.target import adjusted_target
 from stages.task import START
 from stages.vocabulary import (
     FRAME_DT,
@@ -356,8 +361,8 @@ def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
     """Our executor (servo, vision, filter, switch logic) against bare mj_step on its model."""
     config = case.config
     balance = io.load_balance(trial_dir(case.job, 2) / "model.json")
-    run = stage_settings.execution(config)
-    robot = stage_settings.robot(config)
+    run = execution_settings(config)
+    robot = robot_settings(config)
     world = build_world(robot)
     frames = plan.accel.size + int(round(run.balance_s / FRAME_DT))
     physics_steps = frames * world.substeps

@@ -26,16 +26,21 @@ from pathlib import Path
 import numpy as np
 
 from pipeline import io
-from pipeline import settings as stage_settings
 from pipeline.config import Config, plain
+from pipeline.settings.evaluate import evaluation as evaluation_settings
+from pipeline.settings.execute import execution as execution_settings
+from pipeline.settings.fit import trial_smoothing
+from pipeline.settings.robot import robot as robot_settings
 from pipeline.steps.fit import balance_policy, estimator_length
 from pipeline.steps.layout import TRIAL_SEED, rng_for
 from pipeline.steps.sequence import DEMONSTRATE, INGEST
-from stages.evaluate import balanced_at_end, evaluate_trial
-from stages.execute import execute
+from stages.evaluate.evaluation import balanced_at_end, evaluate_trial
+from stages.execute.trial import execute
 from stages.execute.world import build_world
-from stages.fit import ROW_COLUMNS, fit_servo, training_rows
-from stages.plan import adjusted_target, target_knots
+from stages.fit.rows import ROW_COLUMNS, training_rows
+from stages.fit.servo import fit_servo
+from stages.plan.knots import target_knots
+from stages.plan.target import adjusted_target
 from stages.robot import DisturbanceSettings
 from stages.vocabulary import Plan
 
@@ -76,10 +81,10 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
     target = adjusted_target(io.load_demonstration(job / "ingest" / "demonstration.npz"),
                              0.0, 0.0)
     basis, mean = target_knots(target, config.planner.knot_spacing_frames)
-    world = build_world(stage_settings.robot(config))
-    run, judge = stage_settings.execution(config), stage_settings.evaluation(config)
+    world = build_world(robot_settings(config))
+    run, judge = execution_settings(config), evaluation_settings(config)
     records, rows = [], np.empty((0, len(ROW_COLUMNS)))
-    smoothing = stage_settings.trial_smoothing(config)
+    smoothing = trial_smoothing(config)
     limit = world.accel_limit  # the robot's (a user's model gives its own)
     rng = rng_for(config, CEM_SEED)
     std = np.full(mean.size, settings.sigma)
@@ -90,7 +95,7 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
         # The learner's balance primitive and perception, from the trials so far (as its fit).
         servo = fit_servo(records) if config.balance.servo_model and records else None
         balance = balance_policy(config, job, servo)
-        robot = stage_settings.robot(config, estimator_length(config, rows))
+        robot = robot_settings(config, estimator_length(config, rows))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:
             draws[0] = mean  # the demonstration's knots: the imitation in knot form

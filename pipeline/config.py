@@ -25,6 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 from pipeline.colors import parse_color
 from pipeline.project import PROJECT_ROOT
 from stages.bounds import NON_NEGATIVE, POSITIVE, SHARE, Bound, at_least, bounded
+from stages.errors import InputError
 from stages.options import (
     AngleAt,
     BandwidthRule,
@@ -38,7 +39,7 @@ from stages.options import (
     TrialSmoother,
 )
 from stages.robot import RobotSettings
-from stages.vocabulary import SLOWEST_C, InputError
+from stages.vocabulary import SLOWEST_C
 
 # The synthetic demonstrator's choices of pumps: a count, or the fewest the robot allows.
 AUTO_PUMPS = "auto"

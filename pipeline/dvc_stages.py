@@ -20,7 +20,7 @@ from pipeline import io
 from pipeline.config import Config, compose, load_params
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.steps.sequence import DEMONSTRATE, INGEST, TRIAL_STEPS, run_trial
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 UNROLLED_TRIALS = 8  # trial stages in dvc.yaml; trials.max may not exceed it
 TRIAL = "trial"  # the stage of one trial's steps

@@ -66,16 +66,8 @@ def imported_modules(path: Path) -> set[str]:
             for i in range(name.count(".") + 1)}
 
 
-def stub_modules(package: str, stub: Path) -> set[str]:
-    """The modules a package's `__init__.pyi` names (`lazy_loader` imports them on first use of
-    one of their names, so a user of the package may load any of them)."""
-    return {f"{package}.{node.module}" for node in ast.walk(ast.parse(stub.read_text()))
-            if isinstance(node, ast.ImportFrom) and node.level == 1 and node.module}
-
-
 def code_deps(*modules: str) -> list[str]:
-    """The project files these modules import, directly or not, relative to the project root
-    (a lazily loading package's stub too: lazy_loader reads it)."""
+    """The project files these modules import, directly or not, relative to the project root."""
     seen: dict[str, Path] = {}
     files: set[Path] = set()
     todo = list(modules)
@@ -87,9 +79,6 @@ def code_deps(*modules: str) -> list[str]:
         seen[name] = path
         files.add(path)
         todo.extend(imported_modules(path))
-        stub = path.with_suffix(".pyi")
-        if path.name == "__init__.py" and stub.is_file():
-            todo.extend(stub_modules(name, stub))
     deps = {folder_of(p) for p in files}
     for package in PACKAGES:  # a package all of whose parts are deps is one folder entry
         parts = {folder_of(p) for p in (PROJECT_ROOT / package).rglob("*.py")}
@@ -103,7 +92,7 @@ def folder_of(path: Path) -> Path:
 
     A stage depends on a subpackage as one folder: one entry in dvc.lock instead of one per
     module, and DVC reads and rewrites dvc.lock around every stage it runs, in time that grows
-    with the file (a lazy package's stub, __init__.pyi, is in its folder too).
+    with the file.
     """
     folder = path.parent
     if folder.parent.name in PACKAGES and folder.parent.parent == PROJECT_ROOT:

@@ -16,7 +16,7 @@ from collections.abc import Callable, Iterator
 from types import FrameType
 from typing import TypeVar
 
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 T = TypeVar("T")
 

@@ -20,11 +20,11 @@ from typing import Any
 import numpy as np
 
 from pipeline.errors import signals_deferred
+from stages.errors import InputError
 from stages.vocabulary import (
     BalancePolicy,
     Demonstration,
     Evaluation,
-    InputError,
     LearnerState,
     Plan,
     Target,

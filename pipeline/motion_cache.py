@@ -25,8 +25,8 @@ import numpy as np
 from pipeline import io
 from pipeline.machine import cpu_model, simd_group
 from pipeline.project import PROJECT_ROOT
+from stages.errors import InputError
 from stages.ingest.demonstrator import Recording
-from stages.vocabulary import InputError
 
 CACHE = PROJECT_ROOT / "outputs" / "cache" / "demonstrator"
 # The demonstrator and the modules it takes values from: a change to any changes every key.

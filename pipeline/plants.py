@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from pipeline.config import Config, PlantRanges, RobustnessConfig
+from stages.errors import InputError
 from stages.robot import DisturbanceSettings
-from stages.vocabulary import InputError
 
 PLANT_STREAM = 11  # the study seed's stream for the plants' draws
 

@@ -47,9 +47,9 @@ from pipeline.project import PROJECT_ROOT, code_digest, project_commit
 from pipeline.report import table as markdown_table
 from pipeline.steps.layout import trial_dir
 from pipeline.steps.sequence import STEPS, run_trials
-from stages.evaluate import balanced_at_end
+from stages.errors import InputError
+from stages.evaluate.evaluation import balanced_at_end
 from stages.robot import DisturbanceSettings
-from stages.vocabulary import InputError
 
 CEM = "cem"
 LARGE = "cem_large"

@@ -22,7 +22,7 @@ from pipeline.config import compose, group_options, validate
 from pipeline.errors import Interrupted, exit_on_input_error, exit_on_interrupt
 from pipeline.job import run_job
 from pipeline.steps.demonstrate import check_user_files
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 
 def _discard_if_empty(job_dir: Path) -> None:

@@ -25,7 +25,7 @@ from pipeline.config import compose
 from pipeline.errors import exit_on_input_error, interruptible
 from pipeline.project import PROJECT_ROOT
 from pipeline.tracking.store import check_server, default_store, sqlite_path
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 ARTIFACTS = "mlartifacts"  # the artifact folder beside the store (pipeline.tracking.store)
 HOST = "127.0.0.1"  # the UI is for this machine's user; a shared server is `mlflow server`

@@ -13,21 +13,24 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import Config
 from pipeline.project import user_path
+from pipeline.settings.ingest import demo_length_ratio
+from pipeline.settings.ingest import video as video_settings
 from pipeline.steps.layout import VIDEO_JSON, VIDEO_TRACKS
-from stages.ingest import TrackedVideo, demonstration_of, track_video
+from stages.ingest.demonstration import demonstration_of
+from stages.ingest.video import TrackedVideo, track_video
 
 
 def tracked_demonstration(config: Config) -> tuple[Path, TrackedVideo]:
     """The user's video tracked and its swing-up checked as ingestion checks a CSV's, every
     refusal naming the video file."""
     path = user_path(config.demo.video.path)
-    tracked = track_video(path, settings.video(config))
+    tracked = track_video(path, video_settings(config))
     demonstration_of(str(path), tracked.t, tracked.theta, tracked.x, config.capture.angle_rad,
                      config.capture.velocity_rad_s, config.smoothing.swing,
-                     settings.demo_length_ratio(config))
+                     demo_length_ratio(config))
     return path, tracked
 
 
@@ -43,9 +46,9 @@ def summary_line(path: Path, tracked: TrackedVideo) -> str:
 def write_video_files(config: Config, job: Path, path: Path, tracked: TrackedVideo) -> None:
     """The video's record and marker tracks in the job folder (module docstring); `time_scale`
     is the ingested demonstration's time per video second (Froude rescaling's)."""
-    tr, video = tracked.tracks, settings.video(config)
+    tr, video = tracked.tracks, video_settings(config)
     io.write_json(Path(job) / VIDEO_JSON, {
-        "time_scale": float(np.sqrt(settings.demo_length_ratio(config))),
+        "time_scale": float(np.sqrt(demo_length_ratio(config))),
         "hand_rgb": list(video.hand.rgb), "tip_rgb": list(video.tip.rgb),
         "path": str(path.resolve()), "fps": tr.fps, "width": tr.width, "height": tr.height,
         "start_s": tr.start_s, "frames": int(tr.t.size), "metres_per_px": tracked.metres_per_px,

@@ -28,10 +28,6 @@ SLOWEST_C = -0.5
 TASK_PARAMETERS = tuple(name.value for name in TaskParameter)
 
 
-class InputError(ValueError):
-    """Bad user input (file or config value): reported as one line, exit status 2."""
-
-
 @dataclass(frozen=True)
 class Demonstration:
     """An ingested demonstration (§2): smoothed states at 60 Hz and its swing-up segment.

@@ -46,7 +46,7 @@ def config() -> Config:
 @pytest.fixture(scope="session")
 def capture(config) -> tuple[float, float]:
     """The configured capture region (conf/config.yaml `capture`): angle, angular velocity."""
-    from pipeline.settings import capture as capture_region
+    from pipeline.settings.task import capture as capture_region
 
     return capture_region(config)
 

@@ -4,7 +4,6 @@ outside its module, and dvc.yaml generated from the step sequence with complete 
 from __future__ import annotations
 
 import ast
-import importlib
 import json
 import os
 import shutil
@@ -51,33 +50,14 @@ def test_the_contract_breaks_when_a_stage_imports_pipeline(tmp_path):
     assert "stages import nothing from pipeline BROKEN" in result.stdout
 
 
-LAZY_EXPORTS = "__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)"
-
-
 def _is_re_export(node: ast.stmt) -> bool:
-    """A docstring, an import, the `__all__` list, or lazy_loader's re-export of the names of
-    the package's `__init__.pyi`."""
+    """A docstring, an import or the `__all__` list."""
     if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
         return True
     if isinstance(node, ast.Import | ast.ImportFrom):
         return True
-    if ast.unparse(node) == LAZY_EXPORTS:
-        return True
     return isinstance(node, ast.Assign) and [getattr(t, "id", None) for t in node.targets] \
         == ["__all__"]
-
-
-@pytest.mark.parametrize("path", sorted(PROJECT_ROOT.glob("stages/*/__init__.pyi")),
-                         ids=lambda p: p.relative_to(PROJECT_ROOT).as_posix())
-def test_a_lazy_package_exports_what_its_stub_names(path):
-    """Every name of a stage package's stub is there at run time, from the module it names."""
-    package = importlib.import_module(path.parent.relative_to(PROJECT_ROOT).as_posix()
-                                      .replace("/", "."))
-    for node in ast.parse(path.read_text()).body:
-        if isinstance(node, ast.ImportFrom):
-            module = importlib.import_module(f"{package.__name__}.{node.module}")
-            for alias in node.names:
-                assert getattr(package, alias.name) is getattr(module, alias.name)
 
 
 @pytest.mark.parametrize("path", [p for p in _sources(*PACKAGES) if p.name == "__init__.py"],
@@ -150,14 +130,13 @@ def _stages() -> list[tuple[str, dict]]:
 @pytest.mark.parametrize(("name", "stage"), _stages(), ids=[n for n, _ in _stages()])
 def test_a_stage_lists_every_module_its_entry_point_imports(name, stage):
     """What the stage's process may import (its entry, then its steps' modules, as `Step.run`
-    does; lazy packages loaded whole, EAGER_IMPORT), each a file in the stage's deps or in a
+    does), each a file in the stage's deps or in a
     folder among them: a new import cannot slip past DVC."""
     words = stage["cmd"].split()
     entry = words[words.index("-m") + 1]
     step = words[words.index("-m") + 2] if len(words) > words.index("-m") + 2 else ""
     done = subprocess.run([sys.executable, "-c", IMPORTED, entry, step], cwd=PROJECT_ROOT,
-                          capture_output=True, text=True, timeout=300, check=True,
-                          env={**os.environ, "EAGER_IMPORT": "1"})
+                          capture_output=True, text=True, timeout=300, check=True)
     folders = tuple(f"{dep}/" for dep in stage["deps"] if (PROJECT_ROOT / dep).is_dir())
     missing = sorted(f for f in set(json.loads(done.stdout)) - set(stage["deps"])
                      if not f.startswith(folders))

@@ -36,8 +36,11 @@ from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
 from pipeline.run import preflight
 from pipeline.steps.demonstrate import demonstrate
-from stages.ingest import ingest_balancing, ingest_demonstration, read_recording
-from stages.vocabulary import FRAME_DT, InputError
+from stages.errors import InputError
+from stages.ingest.balancing import ingest_balancing
+from stages.ingest.demonstration import ingest_demonstration
+from stages.ingest.recording import read_recording
+from stages.vocabulary import FRAME_DT
 
 # Which config field names a user's file, and the malformed files for it.
 FILE_FIELDS = {"path": SWING_UP_CASES, "balance_path": BALANCING_CASES}

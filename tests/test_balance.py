@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pipeline.settings import robot_pendulum_length
-from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
-from stages.ingest import ingest_balancing
+from pipeline.settings.robot import robot_pendulum_length
+from stages.fit.balance import balance_gain, fit_balance
+from stages.fit.closed_loop import balance_system, catch_hand_response
+from stages.ingest.balancing import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
 from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
 
@@ -162,7 +163,7 @@ def test_the_servo_seen_in_a_trial_predicts_the_hand_and_changes_the_gain(calibr
     model predicts its acceleration better than 'it does what it is told'; the trial 2
     balance policy, designed for it, carries it (7 entries)."""
     from pipeline import io
-    from stages.fit import fit_servo
+    from stages.fit.servo import fit_servo
 
     folder, summary = calibrated_job
     record = io.load_record(folder / "trials" / "1" / "record.npz")
@@ -209,7 +210,7 @@ def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_
     succeeds within three trials (on the commanded accelerations the lag leaves Eq. 1
     undershooting every plan)."""
     from pipeline import io
-    from stages.fit import U_K
+    from stages.fit.rows import U_K
 
     folder, summary = through_servo_job
     record = io.load_record(folder / "trials" / "1" / "record.npz")

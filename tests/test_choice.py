@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from pipeline.settings import adjust as adjust_settings
-from pipeline.settings import planner as planner_settings
-from pipeline.settings import reward as reward_weights
+from pipeline.settings.evaluate import adjust as adjust_settings
+from pipeline.settings.plan import planner as planner_settings
+from pipeline.settings.task import reward as reward_weights
 from stages.evaluate.choice import choose_parameter, explained, on_phase
-from stages.plan import adjusted_target, plan_swing_up
+from stages.plan.swing_up import plan_swing_up
+from stages.plan.target import adjusted_target
 from stages.task import START
 from stages.vocabulary import TASK_PARAMETERS, TaskModel, TrialRecord
 

@@ -9,7 +9,7 @@ import pytest
 
 from pipeline.config import Config, RobustnessConfig, compose, validate
 from pipeline.project import PROJECT_ROOT
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 
 def test_default_config_composes_and_validates():

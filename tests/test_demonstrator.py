@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
+from stages.errors import InputError
 from stages.ingest.demonstrator import (
     CAPTURE_MARGIN,
     count_half_swings,
@@ -13,7 +14,6 @@ from stages.ingest.demonstrator import (
     design_swing_up,
 )
 from stages.task import capture_depth, in_capture_region
-from stages.vocabulary import InputError
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

@@ -8,8 +8,8 @@ import pytest
 from pipeline.config import compose
 from pipeline.demos import RECORDINGS, write_demos
 from pipeline.project import PROJECT_ROOT
-from stages.ingest import read_recording
 from stages.ingest.demonstrator import count_half_swings
+from stages.ingest.recording import read_recording
 
 
 @pytest.fixture(scope="module")

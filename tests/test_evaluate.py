@@ -5,14 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from stages.evaluate import (
-    AdjustSettings,
-    ParameterChoice,
-    SearchSettings,
-    balanced_seconds,
-    energy_direction,
-    next_learner_state,
-)
+from stages.evaluate.adjust import AdjustSettings, ParameterChoice, SearchSettings
+from stages.evaluate.energy import energy_direction
+from stages.evaluate.evaluation import balanced_seconds
+from stages.evaluate.search import next_learner_state
 from stages.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel, TrialRecord
 
 # Floating-point results: `make test` runs this module again as on another CPU.

@@ -9,8 +9,9 @@ import pytest
 
 from pipeline import io
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
-from stages.evaluate import balanced_seconds
-from stages.execute import ExecutionSettings, execute
+from stages.evaluate.evaluation import balanced_seconds
+from stages.execute.settings import ExecutionSettings
+from stages.execute.trial import execute
 from stages.execute.world import build_world
 from stages.vocabulary import FRAME_DT
 
@@ -144,7 +145,7 @@ def test_the_filter_predicts_over_the_delay_with_the_hands_measured_motion(confi
 @pytest.mark.parametrize("delay_steps", [0, 1, 9, 10, 70, 72, 96])
 def test_vision_sees_the_physics_step_its_delay_names(delay_steps):
     """Frame k's image is of physics step 10 k - delay (the robot at rest before the trial)."""
-    from stages.execute import vision_timing
+    from stages.execute.vision import vision_timing
 
     substeps = 10
     frames_back, seen_after = vision_timing(delay_steps, substeps)

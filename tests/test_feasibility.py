@@ -9,8 +9,9 @@ from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
 from pipeline.steps.demonstrate import demonstrated_pumps, designed_swing_up
 from pipeline.steps.sequence import DEMONSTRATE, INGEST
+from stages.errors import InputError
 from stages.ingest.feasibility import HandLimits, hand_demand, pumping_work, shortfall
-from stages.vocabulary import Demonstration, InputError
+from stages.vocabulary import Demonstration
 
 # dm_control's cart-pole: a 10 N motor on 1.1 kg (a 4.5 m/s^2 hand), a 1 m pole, a +-1.8 m rail.
 WEAK = ["robot=mjcf", f"robot.path={PROJECT_ROOT / 'tests' / 'models' / 'dm_cartpole.xml'}",

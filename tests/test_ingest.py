@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from bad_demos import MENTIONS, SWING_UP_CASES, malformed_swing_ups
 
-from stages.ingest import ingest_demonstration
+from stages.errors import InputError
+from stages.ingest.demonstration import ingest_demonstration
 from stages.task import in_capture_region
-from stages.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

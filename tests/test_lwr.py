@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from stages.errors import InputError
 from stages.fit.lwr import BandwidthSearch, LocallyWeightedRegression, tune_bandwidths
-from stages.vocabulary import InputError
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from pipeline import motion_cache
-from pipeline.settings import capture
+from pipeline.settings.task import capture
 from pipeline.steps.demonstrate import demonstrate, write_recording
 from pipeline.steps.layout import DEMO_SEED, rng_for
 from stages.ingest.demonstrator import demonstrate_swing_up

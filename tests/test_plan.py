@@ -8,18 +8,16 @@ import numpy as np
 import pytest
 from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
-from pipeline.settings import planner as planner_settings
-from stages.fit import balance_gain, catch_hand_response
-from stages.plan import (
-    adjusted_target,
-    final_swing_start,
-    hand_motion,
-    knot_basis,
-    optimise_knots,
-    plan_swing_up,
-    rollout,
-    theta_dot_model,
-)
+from pipeline.settings.plan import planner as planner_settings
+from stages.fit.balance import balance_gain
+from stages.fit.closed_loop import catch_hand_response
+from stages.plan.hand import hand_motion
+from stages.plan.knots import knot_basis
+from stages.plan.predictors import theta_dot_model
+from stages.plan.rollout import rollout
+from stages.plan.solver import optimise_knots
+from stages.plan.swing_up import plan_swing_up
+from stages.plan.target import adjusted_target, final_swing_start
 from stages.task import in_capture_region
 from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 

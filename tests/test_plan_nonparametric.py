@@ -9,19 +9,18 @@ import pytest
 from test_balance import PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R
 
 from pipeline import io
-from pipeline.settings import local_model as local_model_settings
-from pipeline.settings import planner as planner_settings
-from stages.fit import balance_gain, catch_hand_response, fit_nonparametric
-from stages.plan import (
-    DataSupport,
-    adjusted_target,
-    knot_basis,
-    plan_problem,
-    plan_swing_up,
-    rollout,
-    support_residuals,
-    theta_dot_model,
-)
+from pipeline.settings.fit import local_model as local_model_settings
+from pipeline.settings.plan import planner as planner_settings
+from stages.fit.balance import balance_gain
+from stages.fit.closed_loop import catch_hand_response
+from stages.fit.nonparametric import fit_nonparametric
+from stages.plan.knots import knot_basis
+from stages.plan.predictors import theta_dot_model
+from stages.plan.problem import plan_problem
+from stages.plan.rollout import rollout
+from stages.plan.support import DataSupport, support_residuals
+from stages.plan.swing_up import plan_swing_up
+from stages.plan.target import adjusted_target
 from stages.vocabulary import BalancePolicy, TaskModel
 
 # Floating-point results: `make test` runs this module again as on another CPU.

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from pipeline.settings import demo_length_ratio
+from pipeline.settings.ingest import demo_length_ratio
 from pipeline.steps.ingest import ingest_swing_up
-from stages.ingest import froude_rescaled
-from stages.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.errors import InputError
+from stages.ingest.froude import froude_rescaled
+from stages.vocabulary import FRAME_DT, GRAVITY
 
 # Floating-point results: `make test` runs this module again as on another CPU.
 pytestmark = pytest.mark.numerics

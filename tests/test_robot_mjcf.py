@@ -10,9 +10,11 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
-from stages.execute import ExecutionSettings, execute
+from stages.errors import InputError
+from stages.execute.settings import ExecutionSettings
+from stages.execute.trial import execute
 from stages.execute.world import build_world, robot_mjcf
-from stages.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT
 
 MODELS = PROJECT_ROOT / "conf" / "robot" / "models"
 CARTPOLE = ["robot=mjcf", "robot.path=conf/robot/models/cartpole.xml", "robot.hinge=hinge_1"]

@@ -13,7 +13,7 @@ from pipeline.cem import CemSettings, cem_search
 from pipeline.config import compose_robustness
 from pipeline.plants import apply_plant, draw_plants
 from pipeline.robustness import CEM, LARGE, learner_configs, main
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 
 def test_plants_are_deterministic_inside_their_ranges_and_nested():

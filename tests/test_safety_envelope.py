@@ -14,12 +14,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
-from pipeline.settings import planner as planner_settings
+from pipeline.settings.plan import planner as planner_settings
 from pipeline.steps.ingest import ingest_balance
 from pipeline.steps.layout import TRIAL_SEED, rng_for
-from stages.execute import braking_envelope, execute
-from stages.fit import fit_balance
-from stages.plan import adjusted_target, plan_swing_up
+from stages.execute.envelope import braking_envelope
+from stages.execute.trial import execute
+from stages.fit.balance import fit_balance
+from stages.plan.swing_up import plan_swing_up
+from stages.plan.target import adjusted_target
 from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 
 START = np.array([-np.pi, 0.0, 0.0, 0.0])
@@ -70,7 +72,7 @@ def test_a_wrong_model_never_drives_the_hand_beyond_its_limits(config, demo, bal
 def test_the_wrong_sign_model_really_asks_for_too_much(config, demo, balance):
     """The spline through its bounded knots overshoots the acceleration limit (so the clip and
     the envelope are exercised, not idle)."""
-    from stages.plan import knot_basis
+    from stages.plan.knots import knot_basis
 
     plan, record = _trial(config, demo, TaskModel("parametric", 0.006, -0.55, 57), balance)
     _, basis = knot_basis(plan.accel.size, config.planner.knot_spacing_frames)

@@ -11,17 +11,18 @@ import math
 import numpy as np
 import pytest
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import StudyMode, compose, compose_robustness
 from pipeline.plants import apply_plant
 from pipeline.robustness import CEM, main
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
+from pipeline.settings.execute import execution as execution_settings
 from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
-from stages.evaluate import balanced_at_end
-from stages.execute import execute
-from stages.execute.trial import frame_kicks, kick_schedule
+from stages.errors import InputError
+from stages.evaluate.evaluation import balanced_at_end
+from stages.execute.trial import execute, frame_kicks, kick_schedule
 from stages.robot import DisturbanceSettings
-from stages.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT
 
 # Issue 11: each criterion's values span at least these (and at least 7 values).
 REQUIRED = {"length_scale": (0.5, 1.5), "tip_mass_scale": (0.5, 1.5),
@@ -98,7 +99,7 @@ def pushed(config, caught, times: list[float], kicks: list[float]):
     """The successful trial executed again with robot.disturbance (times, kicks)."""
     k, plan, balance = caught
     robot = dataclasses.replace(config.robot, disturbance=DisturbanceSettings(times, kicks))
-    return execute(robot, plan.accel, balance, settings.execution(config),
+    return execute(robot, plan.accel, balance, execution_settings(config),
                    rng_for(config, TRIAL_SEED, k))
 
 

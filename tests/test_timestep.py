@@ -7,8 +7,9 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
+from stages.errors import InputError
 from stages.execute.world import build_world, frame_timestep
-from stages.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT
 
 # dm_control's cart-pole as published: timestep 0.01 s, RK4, a 10 N motor, a 1 m pole.
 DM_CARTPOLE = PROJECT_ROOT / "tests" / "models" / "dm_cartpole.xml"

@@ -39,7 +39,7 @@ from runs import free_port
 from pipeline.config import compose
 from pipeline.pause import PAUSE_ENV
 from pipeline.project import PROJECT_ROOT
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 PAUSED_S = 900  # a job reaches its pause point in well under a minute on an idle machine
 

@@ -17,15 +17,17 @@ import pytest
 from rerun.chunk import RrdReader
 from videos import HAND_RGB, TIP_RGB, Scene, rms, write_video
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.colors import parse_color
 from pipeline.config import compose
+from pipeline.settings.ingest import video as video_settings
 from pipeline.steps.demonstrate import demonstrate, designed_swing_up
 from pipeline.steps.layout import VIDEO_JSON
 from pipeline.steps.sequence import run_trials
 from pipeline.tracking.recording import write_recordings
-from stages.ingest import read_recording, track_video
-from stages.vocabulary import InputError
+from stages.errors import InputError
+from stages.ingest.recording import read_recording
+from stages.ingest.video import track_video
 
 HARD = Scene(blur=True, noise_std=8.0, clutter=True)  # the acceptance video, as made here
 ACCURACY = {  # name: the scene, the container, the seconds of the swing-up filmed
@@ -70,7 +72,7 @@ def test_tracked_theta_and_x_match_the_trajectory_that_made_the_video(name, conf
                                                                       hard_video, tmp_path):
     scene, suffix, seconds = ACCURACY[name]
     path = hard_video if scene == HARD else film(tmp_path, name, truth, scene, suffix, seconds)
-    tracked = track_video(path, settings.video(with_video(config, path)))
+    tracked = track_video(path, video_settings(with_video(config, path)))
     assert tracked.tracks.fps == scene.fps
     assert int(tracked.tracks.tip_lost.sum()) == len(scene.hidden_tip)
     n = tracked.t.size

@@ -9,7 +9,7 @@ from pathlib import Path
 from pipeline import io
 from pipeline.project import PROJECT_ROOT
 from pipeline.tracking import default_store, flatten, sqlite_path
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 
 @dataclass

@@ -7,15 +7,20 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import AUTO_PUMPS, PUMPS, Config
 from pipeline.motion_cache import cached_motion, motion_key
 from pipeline.project import user_path
+from pipeline.settings.ingest import balancing_length, demo_length_ratio
+from pipeline.settings.robot import hand_limits
+from pipeline.settings.robot import robot as robot_settings
+from pipeline.settings.task import capture as capture_region
 from pipeline.steps.ingest import ingest_balance, ingest_swing_up
 from pipeline.steps.layout import DEMO_SEED, rng_for
 from pipeline.video_demo import summary_line, tracked_demonstration, write_video_files
+from stages.errors import InputError
 from stages.execute.world import World, build_world
-from stages.ingest import demonstration_of, open_video, read_recording
+from stages.ingest.demonstration import demonstration_of
 from stages.ingest.demonstrator import (
     Recording,
     balancing_motion,
@@ -24,7 +29,8 @@ from stages.ingest.demonstrator import (
     swing_up_motion,
 )
 from stages.ingest.feasibility import describe, fits, hand_demand
-from stages.vocabulary import InputError
+from stages.ingest.recording import read_recording
+from stages.ingest.video import open_video
 
 
 def check_user_files(config: Config) -> World | None:
@@ -36,7 +42,7 @@ def check_user_files(config: Config) -> World | None:
             read_recording(user_path(source))
     if config.demo.video.path:
         open_video(user_path(config.demo.video.path))
-    return build_world(settings.robot(config)) if config.robot.path else None
+    return build_world(robot_settings(config)) if config.robot.path else None
 
 
 def write_recording(path: Path, recording: Recording) -> None:
@@ -63,7 +69,7 @@ def designed_swing_up(config: Config, pumps: int | None = None) -> Recording:
     human = config.demo.demonstrator
     # The key holds the count itself, so that auto shares the entries of 1 and 2.
     args = (pumps or demonstrated_pumps(config)[0], human.length_m, human.hand_range_m,
-            settings.capture(config), human.balance_after_s, human.pump_accel_m_s2)
+            capture_region(config), human.balance_after_s, human.pump_accel_m_s2)
     return cached_motion(motion_key("swing_up", args=args), lambda: swing_up_motion(*args))
 
 
@@ -74,7 +80,7 @@ def demonstrated_pumps(config: Config, world: World | None = None) -> tuple[int,
     human = config.demo.demonstrator
     if human.pumps != AUTO_PUMPS:
         return human.pumps, None
-    limits = settings.hand_limits(config, world)
+    limits = hand_limits(config, world)
     gives = f"the robot's {limits.accel:.1f} m/s² and ±{limits.workspace:g} m"
     counts = [p for p in PUMPS if p != AUTO_PUMPS]
     refused = []
@@ -88,7 +94,7 @@ def demonstrated_pumps(config: Config, world: World | None = None) -> tuple[int,
             continue
         demand = hand_demand(demonstration_of(
             f"the designed {pumps}-pump swing-up", motion.t, motion.theta, motion.x,
-            *settings.capture(config), config.smoothing.swing, settings.demo_length_ratio(config),
+            *capture_region(config), config.smoothing.swing, demo_length_ratio(config),
         ), config.feasibility.work_share)
         if fits(demand, limits):
             break
@@ -132,7 +138,7 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if not d.balance_path:
         rng = rng_for(config, DEMO_SEED, 1)
         wavering = draw_wavering(human.balance_data_s, human.balance_push_rad_s, rng)
-        args = (settings.balancing_length(config), human.balance_data_s,
+        args = (balancing_length(config), human.balance_data_s,
                 human.balance_hand_noise_m_s2)
         key = motion_key("balancing", args=args, freq=wavering.freq, phase=wavering.phase,
                          pushes=wavering.pushes)

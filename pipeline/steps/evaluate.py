@@ -6,13 +6,20 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import Config, plain
+from pipeline.settings.evaluate import adjust as adjust_settings
+from pipeline.settings.evaluate import evaluation as evaluation_settings
+from pipeline.settings.fit import trial_smoothing
+from pipeline.settings.task import reward as reward_weights
 from pipeline.steps.layout import learner_before, trial_dir, write_database
 from pipeline.steps.plan import planning_inputs
-from stages.evaluate import ParameterChoice, evaluate_trial, next_learner_state
+from stages.evaluate.adjust import ParameterChoice
 from stages.evaluate.choice import choose_parameter
-from stages.fit import hand_source, training_rows
+from stages.evaluate.evaluation import evaluate_trial
+from stages.evaluate.search import next_learner_state
+from stages.fit.hand_source import hand_source
+from stages.fit.rows import training_rows
 
 
 def evaluate(config: Config, job: Path, k: int) -> None:
@@ -23,8 +30,8 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     record = io.load_record(folder / "record.npz")
     the_plan = io.load_plan(folder / "plan.npz")
     model = io.load_model(folder / "model.json")
-    evaluation = evaluate_trial(record, the_plan, settings.evaluation(config))
-    adjust = settings.adjust(config)
+    evaluation = evaluate_trial(record, the_plan, evaluation_settings(config))
+    adjust = adjust_settings(config)
     chooser = None
     if adjust.strategy == "auto":
 
@@ -32,7 +39,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
             """auto's choice after trial k: replans of trial k for perturbed task parameters."""
             inputs = planning_inputs(config, job, k)
             return choose_parameter(inputs.replan, the_plan, record, inputs.model, inputs.rows,
-                                    adjust, settings.reward(config), direction)
+                                    adjust, reward_weights(config), direction)
 
     learner = next_learner_state(learner_before(job, k), k, the_plan, model, record, evaluation,
                                  adjust, config.capture.angle_rad, chooser,
@@ -41,7 +48,7 @@ def evaluate(config: Config, job: Path, k: int) -> None:
     io.write_json(folder / "learner.json", learner)
     m = config.model
     residuals = previous["hand_residuals"]
-    smoothing = settings.trial_smoothing(config)
+    smoothing = trial_smoothing(config)
     if hand == "auto":  # decided on the first trial the robot ran
         hand, measured = hand_source(record, smoothing, m.after_plan_s,
                                      plain(m.angle_at), m.window_frames, m.auto_residual_ratio)

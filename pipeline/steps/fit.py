@@ -7,10 +7,15 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import Config, plain
+from pipeline.settings.fit import local_model as local_model_settings
+from pipeline.settings.robot import robot_pendulum_length
 from pipeline.steps.layout import trial_dir
-from stages.fit import fit_balance, fit_parametric, fit_servo, fit_task_model, plannable_servo
+from stages.fit.balance import fit_balance
+from stages.fit.parametric import fit_parametric
+from stages.fit.servo import fit_servo, plannable_servo
+from stages.fit.task_model import fit_task_model
 from stages.vocabulary import FRAME_DT, GRAVITY, BalanceData, BalancePolicy
 
 
@@ -19,7 +24,7 @@ def fit(config: Config, job: Path, k: int) -> None:
     database = io.read_npz(trial_dir(job, k - 1) / "database.npz")
     rows = database["rows"]
     model = fit_task_model(plain(config.model.kind), rows, plain(config.model.angle_at),
-                           config.model.window_frames, settings.local_model(config))
+                           config.model.window_frames, local_model_settings(config))
     # The earlier trials' records are read only where the servo model is used
     # (balance.servo_model, model.hand_from).
     through_servo = str(database["hand_from"]) == "encoders"
@@ -44,7 +49,7 @@ def estimator_length(config: Config, rows: np.ndarray) -> float:
     task model the planner uses; a designer's length that is off puts the estimated velocity at
     the catch off, and the catch can run the hand into its workspace limit.
     """
-    designed = settings.robot_pendulum_length(config)
+    designed = robot_pendulum_length(config)
     if len(rows) == 0 or not config.robot.estimator.calibrate_length:
         return designed
     alpha2 = fit_parametric(rows, plain(config.model.angle_at), config.model.window_frames).alpha2

@@ -6,11 +6,14 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import Config, plain
+from pipeline.settings.ingest import demo_length_ratio
+from pipeline.settings.robot import hand_limits
 from pipeline.steps.layout import trial_dir, write_database
-from stages.fit import ROW_COLUMNS
-from stages.ingest import ingest_balancing, ingest_demonstration
+from stages.fit.rows import ROW_COLUMNS
+from stages.ingest.balancing import ingest_balancing
+from stages.ingest.demonstration import ingest_demonstration
 from stages.ingest.feasibility import hand_demand, shortfall
 from stages.vocabulary import BalanceData, Demonstration, LearnerState
 
@@ -19,7 +22,7 @@ def ingest_swing_up(config: Config, path: Path) -> Demonstration:
     """The demonstration at `path` ingested with the config's capture region and smoothing,
     Froude-rescaled to the robot's pendulum if asked (`demo.rescale`)."""
     return ingest_demonstration(path, config.capture.angle_rad, config.capture.velocity_rad_s,
-                                config.smoothing.swing, settings.demo_length_ratio(config))
+                                config.smoothing.swing, demo_length_ratio(config))
 
 
 def ingest_balance(config: Config, path: Path) -> BalanceData:
@@ -32,7 +35,7 @@ def feasibility_warning(config: Config, demo: Demonstration) -> str | None:
     with the remedies that apply to the config; None where it fits."""
     d = config.demo
     demand = hand_demand(demo, config.feasibility.work_share)
-    limits = settings.hand_limits(config)
+    limits = hand_limits(config)
     remedies = []
     if not d.path and d.demonstrator.pumps == 1:
         remedies.append("demo=two_pump (or demo.demonstrator.pumps=auto)")

@@ -7,10 +7,13 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io, settings
+from pipeline import io
 from pipeline.config import Config
+from pipeline.settings.plan import planner as planner_settings
 from pipeline.steps.layout import learner_before, trial_dir
-from stages.plan import PlannerSettings, adjusted_target, imitation_plan, plan_swing_up
+from stages.plan.settings import PlannerSettings
+from stages.plan.swing_up import imitation_plan, plan_swing_up
+from stages.plan.target import adjusted_target
 from stages.task import START
 from stages.vocabulary import Demonstration, LearnerState, Plan, TaskModel, task_parameters
 
@@ -53,4 +56,4 @@ def planning_inputs(config: Config, job: Path, k: int) -> PlanningInputs:
     return PlanningInputs(
         demo=demo, learner=learner, model=io.load_model(model_path),
         rows=io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"], last_accel=last,
-        settings=settings.planner(config, io.load_balance(model_path)))
+        settings=planner_settings(config, io.load_balance(model_path)))

@@ -16,7 +16,7 @@ import urllib.request
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 if TYPE_CHECKING:
     from mlflow.entities import Run

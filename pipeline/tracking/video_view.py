@@ -44,7 +44,7 @@ def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -
             columns=rr.VideoFrameReference.columns_nanos(stamps))
     elif path.is_file():
         # decoded here only: an MP4 (the usual case) never loads the tracking's code
-        from stages.ingest import video_frames
+        from stages.ingest.video import video_frames
 
         fps = float(record["fps"])
         every = max(1, int(round(fps / IMAGE_FPS)))

@@ -29,7 +29,7 @@ from typing import IO, Any
 from pipeline.config import Config, TrackingConfig
 from pipeline.errors import Interrupted, interruptible, signals_deferred
 from pipeline.project import PROJECT_ROOT, code_digest
-from stages.vocabulary import InputError
+from stages.errors import InputError
 
 READY, SKIP, ERROR, CRASH, DONE = "ready", "skip", "error", "crash", "done"
 STOP_WAIT_S = 30.0  # a stopped worker marks its runs KILLED in well under this

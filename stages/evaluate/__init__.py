@@ -11,9 +11,3 @@ angular velocity there, or the velocity scaling c of the demonstration (from c =
 with `auto`, the one of them that best explains the observed deviation from the plan
 (`stages.evaluate.choice`).
 """
-
-import lazy_loader
-
-# The names of __init__.pyi, each module imported when a name of it is first used: a stage
-# process loads its own stage's libraries only.
-__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

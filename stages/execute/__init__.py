@@ -7,9 +7,3 @@ enters the capture region the LQR balance policy (Eq. 5) takes over. Every comma
 balance or parking) passes the hand's safety envelope: within its acceleration limit, and never
 more than it can still brake to a stop inside its workspace (`braking_envelope`).
 """
-
-import lazy_loader
-
-# The names of __init__.pyi, each module imported when a name of it is first used: a stage
-# process loads its own stage's libraries only.
-__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -15,8 +15,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from stages.errors import InputError
 from stages.robot import RobotSettings
-from stages.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.vocabulary import FRAME_DT, GRAVITY
 
 SLIDER, HINGE, ACTUATOR = "slider", "hinge", "hand_force"  # the built model's names
 # Axes within this of perpendicular (cosine) count as perpendicular: about 0.06 degrees.

@@ -10,9 +10,3 @@ hand acceleration as u (so the model absorbs the robot's tracking errors, as the
 Balance: a local linear model of the Eq. 3 form fitted to balancing data; its LQR gain from
 `control.dlqr` with the Eq. 4 weights gives the Eq. 5 policy.
 """
-
-import lazy_loader
-
-# The names of __init__.pyi, each module imported when a name of it is first used: a stage
-# process loads its own stage's libraries only.
-__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

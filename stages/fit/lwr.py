@@ -21,8 +21,8 @@ from scipy.spatial import cKDTree
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.model_selection import GridSearchCV, GroupKFold, KFold
 
+from stages.errors import InputError
 from stages.fit.bandwidths import BandwidthSearch
-from stages.vocabulary import InputError
 
 BRUTE_FORCE_POINTS = 1000  # up to this many stored points, no KD-tree (see `_neighbours`)
 

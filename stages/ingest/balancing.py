@@ -6,9 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
+from stages.errors import InputError
 from stages.ingest.recording import read_recording
 from stages.ingest.smoothing import smooth
-from stages.vocabulary import BalanceData, InputError
+from stages.vocabulary import BalanceData
 
 
 def ingest_balancing(path: Path | str, lam: float | None) -> BalanceData:

@@ -6,11 +6,12 @@ from pathlib import Path
 
 import numpy as np
 
+from stages.errors import InputError
 from stages.ingest.froude import froude_rescaled
 from stages.ingest.recording import read_recording
 from stages.ingest.smoothing import smooth
 from stages.task import in_capture_region
-from stages.vocabulary import Demonstration, InputError
+from stages.vocabulary import Demonstration
 
 # The shortest swing-up (s) accepted as a demonstration.
 MIN_SWING_S = 0.3

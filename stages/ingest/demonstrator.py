@@ -12,8 +12,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from stages.errors import InputError
 from stages.task import capture_depth
-from stages.vocabulary import FRAME_DT, GRAVITY, InputError
+from stages.vocabulary import FRAME_DT, GRAVITY
 
 # The human's balance reward: the paper's Eq. 4 weights (its gains resemble the human's, §5).
 HUMAN_BALANCE_Q = np.diag([1200.0, 25.0, 125.0, 50.0])

@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from stages.vocabulary import FRAME_DT, InputError
+from stages.errors import InputError
+from stages.vocabulary import FRAME_DT
 
 # The columns a recording must have (others are ignored).
 COLUMNS = ("t", "theta", "x")

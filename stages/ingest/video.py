@@ -20,8 +20,9 @@ import cv2
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from stages.errors import InputError
 from stages.ingest.markers import MarkerColor, frame_hsv, marker_centroid
-from stages.vocabulary import FRAME_DT, InputError
+from stages.vocabulary import FRAME_DT
 
 # The slowest frame rate accepted: resampling to 60 Hz interpolates between frames, and below
 # this a swing-up's fastest half second is a handful of frames.

@@ -7,9 +7,3 @@ method (scipy.optimize.least_squares, trust-region Gauss-Newton/Levenberg-Marqua
 exact Jacobian from forward sensitivities through the rollout, the system compressed to one row
 per knot (plus one) first. Trial 1 imitates instead.
 """
-
-import lazy_loader
-
-# The names of __init__.pyi, each module imported when a name of it is first used: a stage
-# process loads its own stage's libraries only.
-__getattr__, __dir__, __all__ = lazy_loader.attach_stub(__name__, __file__)

@@ -49,7 +49,7 @@ lint: setup
 
 # params.yaml (conf/ composed) and dvc.yaml (pipeline/steps/sequence.py), both generated.
 params: setup
-	$(BIN)/python -m pipeline.dvc_stages params
+	$(BIN)/python -m pipeline.dvc_params
 	$(BIN)/python -m pipeline.dvcfile
 
 # Ignored outputs only: the committed metrics and plot data stay (make repro rewrites them).

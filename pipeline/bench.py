@@ -41,20 +41,21 @@ import numpy as np
 import yaml
 from threadpoolctl import threadpool_limits
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.config import Config, compose
-from pipeline.dvc_stages import STAGES as DVC_STAGES
 from pipeline.dvc_stages import UNROLLED_TRIALS
 from pipeline.machine import describe, machine
 from pipeline.motion_cache import CACHE as MOTION_CACHE
 from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, project_commit
+from pipeline.seeds import TRIAL_SEED, rng_for
 from pipeline.settings.execute import execution as execution_settings
 from pipeline.settings.robot import robot as robot_settings
+from pipeline.steps import layout
 from pipeline.steps.fit import fit
-from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
+from pipeline.steps.loop import run_step
 from pipeline.steps.plan import planning_inputs
-from pipeline.steps.sequence import DEMONSTRATE, INGEST, TIMINGS, TRIAL_STEPS
+from pipeline.steps.sequence import JOB_STEPS, STEPS, TRIAL_STEPS
 from stages.execute.trial import execute
 from stages.execute.world import build_world
 from stages.fit.nonparametric import LWR_PERIODIC
@@ -128,10 +129,10 @@ def planning_case(overrides: list[str], work: Path) -> PlanningCase:
     """Run trial 1 (imitation) with the pipeline's steps, fit trial 2's model; its problem."""
     config = compose(["tracking=off", *overrides])
     job = work / "_".join(o.replace("=", "-") for o in overrides)
-    DEMONSTRATE.run(config, job)
-    INGEST.run(config, job)
+    for step in JOB_STEPS:
+        run_step(step, config, job)
     for step in TRIAL_STEPS:
-        step.run(config, job, 1)
+        run_step(step, config, job, 1)
     fit(config, job, 2)
     inputs = planning_inputs(config, job, 2)
     return PlanningCase(
@@ -360,7 +361,7 @@ def bench_lwr(sizes: tuple[int, ...], queries: int) -> dict:
 def bench_executor(case: PlanningCase, plan, repeats: int) -> dict:
     """Our executor (servo, vision, filter, switch logic) against bare mj_step on its model."""
     config = case.config
-    balance = io.load_balance(trial_dir(case.job, 2) / "model.json")
+    balance = io.load_balance(case.job / layout.model(2))
     run = execution_settings(config)
     robot = robot_settings(config)
     world = build_world(robot)
@@ -436,7 +437,7 @@ def bench_jobs(work: Path, repeats: int, quick: bool) -> dict:
             walls[kind].append(wall)
             peaks.append(peak)
             if kind == "off":
-                compute.append(io.read_json(folder / TIMINGS)["compute_s"])
+                compute.append(io.read_json(folder / layout.TIMINGS)["compute_s"])
     job_s, untracked_s = statistics.median(walls["on"]), statistics.median(walls["off"])
     compute_s = statistics.median(compute)
     result = {"default_job_s": job_s, "default_job_untracked_s": untracked_s,
@@ -492,7 +493,7 @@ def bench_dvc(work: Path) -> dict:
     `dvc repro` of its repository (the store, DVC's state)."""
     env = user_env()
     dvc = str(Path(sys.executable).parent / "dvc")
-    stages = len(DVC_STAGES) - 1 + UNROLLED_TRIALS + 1  # a stage per trial, and the report
+    stages = len(JOB_STEPS) + len(TRIAL_STEPS) * UNROLLED_TRIALS + 1  # and the report
     repos = {"repro": copy_project(work / "dvc-project"),
              "floor": noop_pipeline(work / "dvc-floor", stages)}
     for repo in repos.values():
@@ -505,8 +506,7 @@ def bench_dvc(work: Path) -> dict:
 def entry_points() -> dict[str, str]:
     """What each DVC stage's process imports before its work (`python -m pipeline.dvc_stages
     STAGE` loads its steps' modules), and the app's `python -m pipeline.run`."""
-    steps = {name: "import pipeline.dvc_stages, " + ", ".join(step.module for step in steps)
-             for name, steps in DVC_STAGES.items()}
+    steps = {name: f"import pipeline.dvc_stages, {step.module}" for name, step in STEPS.items()}
     return {**steps, "report": "import pipeline.dvc_report", "run": "import pipeline.run"}
 
 
@@ -596,7 +596,7 @@ def update_readme(readme: Path, section: str) -> None:
     """Replace what stands between the README's bench markers with `section`."""
     text = readme.read_text()
     begin, end = text.index(README_BEGIN) + len(README_BEGIN), text.index(README_END)
-    io.write_text(readme, f"{text[:begin]}\n{section}\n{text[end:]}")
+    atomic.write_text(readme, f"{text[:begin]}\n{section}\n{text[end:]}")
 
 
 def run_facts() -> dict:

@@ -27,13 +27,15 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import Config, plain
+from pipeline.seeds import CEM_SEED, TRIAL_SEED, rng_for
 from pipeline.settings.evaluate import evaluation as evaluation_settings
 from pipeline.settings.execute import execution as execution_settings
 from pipeline.settings.fit import trial_smoothing
 from pipeline.settings.robot import robot as robot_settings
+from pipeline.steps import layout
+from pipeline.steps.demonstrate import demonstrate
 from pipeline.steps.fit import balance_policy, estimator_length
-from pipeline.steps.layout import TRIAL_SEED, rng_for
-from pipeline.steps.sequence import DEMONSTRATE, INGEST
+from pipeline.steps.ingest import ingest
 from stages.evaluate.evaluation import balanced_at_end, evaluate_trial
 from stages.execute.trial import execute
 from stages.execute.world import build_world
@@ -43,8 +45,6 @@ from stages.plan.knots import target_knots
 from stages.plan.target import adjusted_target
 from stages.robot import DisturbanceSettings
 from stages.vocabulary import Plan
-
-CEM_SEED = 3  # stream of the seed for the candidates' draws (steps: 1 demonstration, 2 trials)
 
 
 @dataclass(frozen=True)
@@ -76,10 +76,9 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
     `disturbed_balanced_at_end` says whether it was still balanced at its end.
     """
     job = Path(job)
-    DEMONSTRATE.run(config, job)  # the learner's own first steps, from the one sequence
-    INGEST.run(config, job)
-    target = adjusted_target(io.load_demonstration(job / "ingest" / "demonstration.npz"),
-                             0.0, 0.0)
+    demonstrate(config, job)  # the learner's own first steps
+    ingest(config, job)
+    target = adjusted_target(io.load_demonstration(job / layout.DEMONSTRATION), 0.0, 0.0)
     basis, mean = target_knots(target, config.planner.knot_spacing_frames)
     world = build_world(robot_settings(config))
     run, judge = execution_settings(config), evaluation_settings(config)

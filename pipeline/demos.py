@@ -16,7 +16,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from pipeline import io
+from pipeline import atomic
 from pipeline.config import compose
 from pipeline.errors import exit_on_input_error
 from pipeline.project import PROJECT_ROOT
@@ -37,10 +37,10 @@ def write_demos(folder: Path = RECORDINGS, seed: int = 0) -> list[Path]:
         config = compose([f"demo={name}", f"seed={seed}", "tracking=off"])
         with tempfile.TemporaryDirectory() as job:
             swing, balance = demonstrate(config, Path(job))
-            io.write_bytes(folder / f"{name}.csv", swing.read_bytes())
+            atomic.write_bytes(folder / f"{name}.csv", swing.read_bytes())
             written.append(folder / f"{name}.csv")
             if name == DEMOS[0]:
-                io.write_bytes(folder / "balancing.csv", balance.read_bytes())
+                atomic.write_bytes(folder / "balancing.csv", balance.read_bytes())
                 written.append(folder / "balancing.csv")
     return written
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pipeline.dvc_stages import OUTPUTS, UNROLLED_TRIALS, stage_config
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
-from pipeline.job import report, tracking_worker
+from pipeline.finish import report, tracking_worker
 from pipeline.report import job_at, write_report
 from pipeline.steps.summary import summarize
 from pipeline.tracking.worker import Skipped

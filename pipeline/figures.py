@@ -19,9 +19,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.config import job_name
-from pipeline.steps.layout import trials_that_ran
+from pipeline.steps import layout
+from pipeline.steps.skip import trials_that_ran
 from stages.vocabulary import FRAME_DT, THETA, X
 
 DEMO_STYLE = {"color": "black", "linestyle": ":", "linewidth": 1.8, "zorder": 4}
@@ -34,7 +35,7 @@ DPI = 120
 
 def _summary(job: Path) -> dict:
     """The job's summary.json, or an empty summary if it is not written yet."""
-    path = Path(job) / "summary.json"
+    path = Path(job) / layout.SUMMARY
     return io.read_json(path) if path.exists() else {"config": {}, "trials": []}
 
 
@@ -48,13 +49,13 @@ def _workspace(summary: dict) -> float | None:
 
 def _outcome(job: Path, k: int) -> str:
     """The outcome of trial k from its evaluation.json ("?" if unknown)."""
-    path = Path(job) / "trials" / str(k) / "evaluation.json"
+    path = Path(job) / layout.evaluation(k)
     return str(io.read_json(path).get("outcome", "?")) if path.exists() else "?"
 
 
 def _save(fig, path: Path) -> None:
     """Save a figure as PNG atomically: a temporary file in the same folder, then rename."""
-    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=DPI))
+    atomic.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=DPI))
 
 
 def _range(arrays: list[np.ndarray]) -> tuple[float, float]:
@@ -117,7 +118,7 @@ def write_figures(job: Path, trials: list[int]) -> list[Path]:
     job = Path(job)
     summary = _summary(job)
     workspace = _workspace(summary)
-    demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
+    demo = io.load_demonstration(job / layout.DEMONSTRATION)
     ran = trials_that_ran(job, trials)
     written = [_learning_figure(job, ran, demo, workspace, _job_name(job, summary))]
     written += [_trial_figure(job, k, demo, workspace) for k in ran]
@@ -133,8 +134,8 @@ def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None,
     theta = [demo.states[:, THETA]]
     later = 0
     for k in ran:
-        record = io.load_record(job / "trials" / str(k) / "record.npz")
-        kind = str(io.load_plan(job / "trials" / str(k) / "plan.npz").kind)
+        record = io.load_record(job / layout.record(k))
+        kind = str(io.load_plan(job / layout.plan(k)).kind)
         label = f"trial {k} ({_outcome(job, k)})"
         if kind == "imitation":
             style = dict(IMITATION_STYLE)
@@ -149,17 +150,16 @@ def _learning_figure(job: Path, ran: list[int], demo, workspace: float | None,
     ax_x.set_title(f"{name}: hand and pendulum motion over the trials")
     ax_x.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
     ax_theta.set_xlim(left=0.0)
-    path = job / "figures" / "learning.png"
+    path = job / layout.LEARNING_FIGURE
     _save(fig, path)
     return path
 
 
 def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
     """One trial: demonstration, adjusted target, plan, actual and estimated theta and x."""
-    folder = job / "trials" / str(k)
-    record = io.load_record(folder / "record.npz")
-    plan = io.load_plan(folder / "plan.npz")
-    evaluation = io.read_json(folder / "evaluation.json")
+    record = io.load_record(job / layout.record(k))
+    plan = io.load_plan(job / layout.plan(k))
+    evaluation = io.read_json(job / layout.evaluation(k))
     fig, ax_x, ax_theta = _new_figure((9.0, 6.0))
     plan_t = np.arange(len(plan.states)) * FRAME_DT
     target_t = np.arange(len(plan.target.states)) * FRAME_DT
@@ -194,7 +194,7 @@ def _trial_figure(job: Path, k: int, demo, workspace: float | None) -> Path:
     ax_x.set_title(title)
     ax_x.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9, frameon=False)
     ax_theta.set_xlim(left=0.0)
-    path = folder / "trial.png"
+    path = job / layout.trial_figure(k)
     _save(fig, path)
     return path
 
@@ -222,12 +222,12 @@ def write_plot_data(job: Path, trials: list[int]) -> None:
     columns = ["trial", "max_height", "cost", "alpha1", "alpha2", "delta_theta", "c",
                "terminal_velocity"]
     rows = [[t.get(c) for c in columns] for t in summary["trials"] if t["trial"] in wanted]
-    io.write_text(job / "plots" / "learning.csv", _csv(columns, rows))
+    atomic.write_text(job / layout.plot("learning"), _csv(columns, rows))
 
-    demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
+    demo = io.load_demonstration(job / layout.DEMONSTRATION)
     series = {"demo": (demo.t, demo.states)}
     for k in trials_that_ran(job, trials):
-        record = io.load_record(job / "trials" / str(k) / "record.npz")
+        record = io.load_record(job / layout.record(k))
         series[f"trial_{k}"] = (record.t, record.true_states)
     t_end = max(float(t[-1]) for t, _ in series.values())
     grid = np.arange(int(round(t_end / FRAME_DT)) + 1) * FRAME_DT
@@ -237,7 +237,7 @@ def write_plot_data(job: Path, trials: list[int]) -> None:
         table = np.column_stack([grid, *values])
         lines = [",".join(["t", *series])]
         lines += [",".join(io.printed_fixed(v) for v in row) for row in table]
-        io.write_text(job / "plots" / f"{name}.csv", "\n".join(lines) + "\n")
+        atomic.write_text(job / layout.plot(name), "\n".join(lines) + "\n")
 
 
 __all__ = ["write_figures", "write_plot_data"]

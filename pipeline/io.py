@@ -1,25 +1,21 @@
-"""File I/O between stages: every file appears complete or not at all (write, then rename).
+"""File I/O between stages: every file appears complete or not at all (`pipeline.atomic`).
 
 Arrays go to `.npz` (loaded without pickle), scalars and small records to JSON.
 """
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
-import os
-import shutil
-import tempfile
 import zipfile
 import zlib
-from collections.abc import Iterator
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pipeline.errors import signals_deferred
+from pipeline.atomic import atomic_write, write_text
 from stages.errors import InputError
 from stages.vocabulary import (
     BalancePolicy,
@@ -31,80 +27,6 @@ from stages.vocabulary import (
     TaskModel,
     TrialRecord,
 )
-
-
-def _umask() -> int:
-    """The process's file-creation mask (reading it means setting it: set back at once)."""
-    umask = os.umask(0)
-    os.umask(umask)
-    return umask
-
-
-@contextlib.contextmanager
-def atomic_output(path: Path) -> Iterator[Path]:
-    """Yield a temporary path beside `path`; on success rename it over `path`, else remove it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    tmp = Path(name)
-    try:
-        yield tmp
-        # mkstemp makes the file private (0600); give it the permissions of an ordinary file.
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
-
-
-@contextlib.contextmanager
-def replaced_folder(folder: Path, whole: bool = True) -> Iterator[Path]:
-    """Yield a staging folder beside `folder`; on success its contents replace `folder`'s:
-    the whole folder, or with `whole=False` item by item, other items of `folder` kept.
-
-    Moving into place and removing the staging folder hold SIGINT and SIGTERM back, so a second
-    Ctrl-C cannot leave a half-moved folder or a stray staging folder.
-    """
-    folder = Path(folder)
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.staging."))
-    # mkdtemp makes the folder private (0700); the folder it becomes is an ordinary one.
-    os.chmod(staging, 0o777 & ~_umask())
-    try:
-        yield staging
-        with signals_deferred():
-            if whole:
-                if folder.exists():
-                    shutil.rmtree(folder)
-                staging.replace(folder)
-            else:
-                folder.mkdir(parents=True, exist_ok=True)
-                for item in staging.iterdir():
-                    target = folder / item.name
-                    if target.is_dir():
-                        shutil.rmtree(target)
-                    item.replace(target)
-    finally:
-        with signals_deferred():
-            shutil.rmtree(staging, ignore_errors=True)
-
-
-def atomic_write(path: Path, write) -> None:
-    """Write a file through `write(handle)` so that it appears complete or not at all."""
-    with atomic_output(path) as tmp, open(tmp, "wb") as handle:
-        write(handle)
-
-
-def write_bytes(path: Path, data: bytes) -> None:
-    """Atomically write a file."""
-    atomic_write(path, lambda f: f.write(data))
-
-
-def write_text(path: Path, text: str) -> None:
-    """Atomically write a text file."""
-    write_bytes(path, text.encode())
-
 
 # The DVC metrics and plot files are committed to git, and results differ in their last bits
 # between CPUs, so those files print numbers to this precision: `make repro` elsewhere keeps
@@ -185,6 +107,14 @@ def _jsonable(value: Any) -> Any:
     if isinstance(value, float) and not np.isfinite(value):
         return None
     return value
+
+
+def write_database(path: Path, rows: np.ndarray, hand_from: str,
+                   hand_residuals: Sequence[float] = (np.nan, np.nan)) -> None:
+    """The training database: the rows, what their u is (`model.hand_from`; auto until the
+    first trial decides) and the Eq. 1 residuals (commands, encoders) auto decided on."""
+    write_npz(path, rows=rows, hand_from=hand_from,
+              hand_residuals=np.asarray(hand_residuals, dtype=float))
 
 
 def save_demonstration(path: Path, demo: Demonstration) -> None:

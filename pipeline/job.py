@@ -14,47 +14,13 @@ logging leaves its runs KILLED.
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator
 from pathlib import Path
 
-from pipeline import figures, io
+from pipeline import atomic
 from pipeline.config import Config
 from pipeline.errors import interruptible
-from pipeline.steps.sequence import run_trials
-from pipeline.tracking.store import check_server
-from pipeline.tracking.worker import InProcessTracking, Skipped, TrackingWorker, tracking_uri
-
-Tracking = TrackingWorker | InProcessTracking
-
-
-@contextlib.contextmanager
-def tracking_worker(config: Config, overlap: bool = True) -> Iterator[Tracking | None]:
-    """The config's tracking (None: not tracked): with `overlap` a worker process, started now
-    and stopped at the end, else in this process (a sweep's jobs: see InProcessTracking)."""
-    if not config.tracking.enabled:
-        yield None
-        return
-    check_server(tracking_uri(config.tracking)[0])
-    if not overlap:
-        yield InProcessTracking(config)
-        return
-    with TrackingWorker(config) as worker:
-        yield worker
-
-
-def report(job: Path, job_dir: Path | None = None, worker: Tracking | None = None) -> None:
-    """Figures, DVC plot data, and with a tracking worker the Rerun recordings and MLflow runs
-    of a finished job (in `job`, ending up at `job_dir`).
-
-    Raises Skipped, after the figures, when this config already finished.
-    """
-    summary = io.read_json(job / "summary.json")
-    ran = [t["trial"] for t in summary["trials"]]
-    figures.write_figures(job, ran)
-    figures.write_plot_data(job, ran)
-    if worker is not None:
-        worker.log(job, ran, job_dir or job)
+from pipeline.finish import report, tracking_worker
+from pipeline.tracking.worker import Skipped
 
 
 def run_job(config: Config, job_dir: Path, overlap_tracking: bool = True) -> dict | None:
@@ -71,8 +37,11 @@ def run_job(config: Config, job_dir: Path, overlap_tracking: bool = True) -> dic
                 poll = worker.poll if worker else None
                 if poll:
                     poll()  # a verdict known already (in this process) skips before any step
+                # Imported once the worker runs, so MLflow's import overlaps the steps' (1.2 s).
+                from pipeline.steps.loop import run_trials
+
                 # Hydra's own files (.hydra/, run.log) are in job_dir: merge, do not replace.
-                with io.replaced_folder(job_dir, whole=False) as staging:
+                with atomic.replaced_folder(job_dir, whole=False) as staging:
                     summary = run_trials(config, staging, poll)
                     report(staging, job_dir, worker)
         except Skipped as skip:

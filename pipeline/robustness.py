@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import Config, RobustnessConfig, StudyMode, compose, compose_robustness
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
@@ -45,8 +45,9 @@ from pipeline.plants import Plant, apply_plant, draw_plants
 from pipeline.progress import progress
 from pipeline.project import PROJECT_ROOT, code_digest, project_commit
 from pipeline.report import table as markdown_table
-from pipeline.steps.layout import trial_dir
-from pipeline.steps.sequence import STEPS, run_trials
+from pipeline.steps import layout
+from pipeline.steps.execute import execute
+from pipeline.steps.loop import run_trials
 from stages.errors import InputError
 from stages.evaluate.evaluation import balanced_at_end
 from stages.robot import DisturbanceSettings
@@ -114,8 +115,8 @@ def _learn(config: Config, job: Path, disturbance: DisturbanceSettings | None) -
         # and noise: only the kicks differ (its record is replaced; the job is temporary).
         pushed = dataclasses.replace(config, robot=dataclasses.replace(
             config.robot, disturbance=disturbance))
-        STEPS["execute"].run(pushed, job, k)
-        record = io.load_record(trial_dir(job, k) / "record.npz")
+        execute(pushed, job, k)
+        record = io.load_record(job / layout.record(k))
         result["disturbed_balanced_at_end"] = balanced_at_end(record, config.success.angle_rad)
     return result
 
@@ -268,7 +269,7 @@ def figure(results: dict, path: Path) -> None:
     ax_hist.set_xlabel(f"trial of first success (none: not within {budget})")
     ax_hist.set_ylabel("plants")
     ax_hist.legend(fontsize=8)
-    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
+    atomic.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 
 def summary_table(results: dict) -> str:
@@ -331,10 +332,10 @@ def markdown(results: dict) -> str:
 
 def write_outputs(results: dict, out: Path) -> None:
     """robustness.json, robustness.md and robustness.png in `out`, replacing it whole."""
-    with io.replaced_folder(out) as staging:
+    with atomic.replaced_folder(out) as staging:
         io.write_json(staging / "robustness.json", {**results, "summary": summaries(results)})
         figure(results, staging / "robustness.png")
-        io.write_text(staging / "robustness.md", markdown(results))
+        atomic.write_text(staging / "robustness.md", markdown(results))
 
 
 @exit_on_input_error

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.cem import CemSettings
 from pipeline.config import Config, RobustnessConfig
 from pipeline.machine import machine, run_line
@@ -149,7 +149,7 @@ def figure(results: dict, path: Path) -> None:
     ax.set_ylim(0, 1.3)  # the legend's row above the bars
     ax.set_yticks(np.linspace(0, 1, 6))
     ax.legend(fontsize=8, loc="upper center", ncols=len(methods) + 1)
-    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
+    atomic.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 
 def _trials(job: dict, method: str) -> str:
@@ -206,7 +206,7 @@ def markdown(results: dict) -> str:
 
 def write_outputs(results: dict, out: Path) -> None:
     """sensitivity.json, sensitivity.md and sensitivity.png in `out`, replacing it whole."""
-    with io.replaced_folder(out) as staging:
+    with atomic.replaced_folder(out) as staging:
         io.write_json(staging / "sensitivity.json", results)
         figure(results, staging / "sensitivity.png")
-        io.write_text(staging / "sensitivity.md", markdown(results))
+        atomic.write_text(staging / "sensitivity.md", markdown(results))

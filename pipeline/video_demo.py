@@ -17,8 +17,8 @@ from pipeline import io
 from pipeline.config import Config
 from pipeline.project import user_path
 from pipeline.settings.ingest import demo_length_ratio
-from pipeline.settings.ingest import video as video_settings
-from pipeline.steps.layout import VIDEO_JSON, VIDEO_TRACKS
+from pipeline.settings.video import video as video_settings
+from pipeline.steps import layout
 from stages.ingest.demonstration import demonstration_of
 from stages.ingest.video import TrackedVideo, track_video
 
@@ -47,12 +47,12 @@ def write_video_files(config: Config, job: Path, path: Path, tracked: TrackedVid
     """The video's record and marker tracks in the job folder (module docstring); `time_scale`
     is the ingested demonstration's time per video second (Froude rescaling's)."""
     tr, video = tracked.tracks, video_settings(config)
-    io.write_json(Path(job) / VIDEO_JSON, {
+    io.write_json(Path(job) / layout.VIDEO_JSON, {
         "time_scale": float(np.sqrt(demo_length_ratio(config))),
         "hand_rgb": list(video.hand.rgb), "tip_rgb": list(video.tip.rgb),
         "path": str(path.resolve()), "fps": tr.fps, "width": tr.width, "height": tr.height,
         "start_s": tr.start_s, "frames": int(tr.t.size), "metres_per_px": tracked.metres_per_px,
         "hand_lost": int(tr.hand_lost.sum()), "tip_lost": int(tr.tip_lost.sum())})
-    io.write_npz(Path(job) / VIDEO_TRACKS, t=tr.t, hand=tr.hand, tip=tr.tip,
+    io.write_npz(Path(job) / layout.VIDEO_TRACKS, t=tr.t, hand=tr.hand, tip=tr.tip,
                  hand_lost=tr.hand_lost, tip_lost=tr.tip_lost)
 

@@ -92,7 +92,7 @@ def clean_recording(config, capture):
 @pytest.fixture(scope="session")
 def job(config, tmp_path_factory) -> tuple[Path, dict]:
     """One full trial loop (demonstrate, ingest, fit, plan, execute, evaluate) for seed 0."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     folder = tmp_path_factory.mktemp("job")
     summary = run_trials(config, folder)

@@ -15,7 +15,8 @@ import pytest
 import yaml
 
 from pipeline.dvcfile import dvc_yaml, module_file
-from pipeline.project import PROJECT_ROOT
+from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
+from pipeline.steps.sequence import STEPS
 
 PACKAGES = ("pipeline", "stages")
 LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
@@ -102,42 +103,78 @@ def test_dvc_yaml_is_the_one_the_step_sequence_writes():
         "dvc.yaml is stale: run `make params` (python -m pipeline.dvcfile)"
 
 
+# Imports a stage's entry point and its step's module, as the stage's process does, then every
+# project module a loaded module imports inside a function (which may run in the stage: the
+# nonparametric model's LWR, say), until no new one loads; prints the project files loaded.
 IMPORTED = """
-import importlib, json, sys
+import ast, importlib, json, sys
 from pathlib import Path
-entry, stage = sys.argv[1], sys.argv[2]
-importlib.import_module(entry)
-if stage:
-    from pipeline.dvc_stages import STAGES
-    for step in STAGES[stage]:
-        importlib.import_module(step.module)
 root = Path.cwd().resolve()
-files = set()
-for module in list(sys.modules.values()):
-    path = getattr(module, "__file__", None)
-    if path and Path(path).resolve().is_relative_to(root):
-        files.add(Path(path).resolve().relative_to(root).as_posix())
-print(json.dumps(sorted(f for f in files if f.startswith(("pipeline/", "stages/")))))
+for name in sys.argv[1:]:
+    importlib.import_module(name)
+def project_files():
+    found = {}
+    for module in list(sys.modules.values()):
+        path = getattr(module, "__file__", None)
+        if path and any(Path(path).resolve().is_relative_to(root / package)
+                        for package in ("pipeline", "stages")):
+            found[Path(path).resolve()] = module
+    return found
+done = set()
+while set(project_files()) - done:
+    for path in set(project_files()) - done:
+        done.add(path)
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef):
+                for inner in ast.walk(node):
+                    if isinstance(inner, ast.ImportFrom) and inner.module.split(".")[0] in (
+                            "pipeline", "stages"):
+                        importlib.import_module(inner.module)
+print(json.dumps(sorted(p.relative_to(root).as_posix() for p in project_files())))
 """
 
 
 def _stages() -> list[tuple[str, dict]]:
-    """dvc.yaml's stages, a trial stage as its first trial."""
+    """dvc.yaml's stages, a trial stage's template for its trials."""
     stages = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
     return [(name, body.get("do", body)) for name, body in stages.items()]
 
 
-@pytest.mark.parametrize(("name", "stage"), _stages(), ids=[n for n, _ in _stages()])
-def test_a_stage_lists_every_module_its_entry_point_imports(name, stage):
-    """What the stage's process may import (its entry, then its steps' modules, as `Step.run`
-    does), each a file in the stage's deps or in a
-    folder among them: a new import cannot slip past DVC."""
+def _code_deps(stage: dict) -> set[str]:
+    """The deps of a stage that are project code (files, or a folder for the report)."""
+    return {dep for dep in stage["deps"] if dep.split("/")[0] in PACKAGES}
+
+
+@pytest.mark.parametrize(("name", "stage"), [s for s in _stages() if s[0] != "report"],
+                         ids=[n for n, _ in _stages() if n != "report"])
+def test_a_stage_depends_on_exactly_the_modules_its_process_imports(name, stage):
+    """A step's stage lists as deps every project module its process imports (its entry
+    point, its step's module, what they import, at the top or in a function) and no other
+    file, and no folder: a new import cannot slip past DVC, and a change to another step's
+    code leaves the stage up to date."""
     words = stage["cmd"].split()
     entry = words[words.index("-m") + 1]
-    step = words[words.index("-m") + 2] if len(words) > words.index("-m") + 2 else ""
-    done = subprocess.run([sys.executable, "-c", IMPORTED, entry, step], cwd=PROJECT_ROOT,
+    modules = [entry, STEPS[words[words.index("-m") + 2]].module]
+    done = subprocess.run([sys.executable, "-c", IMPORTED, *modules], cwd=PROJECT_ROOT,
                           capture_output=True, text=True, timeout=300, check=True)
-    folders = tuple(f"{dep}/" for dep in stage["deps"] if (PROJECT_ROOT / dep).is_dir())
-    missing = sorted(f for f in set(json.loads(done.stdout)) - set(stage["deps"])
-                     if not f.startswith(folders))
-    assert not missing, f"{name}: deps miss {missing}"
+    assert _code_deps(stage) == set(json.loads(done.stdout))
+
+
+def test_the_report_depends_on_the_code_its_summary_digests():
+    """The report's summary records `code_digest`, a hash of every module: it depends on the
+    code folders whole, and on every key of params.yaml (the summary holds the config)."""
+    report = dict(_stages())["report"]
+    assert _code_deps(report) == set(CODE_FOLDERS)
+    assert report["params"] == [{"params.yaml": None}]
+
+
+def test_the_declared_params_are_keys_of_the_config():
+    """Every params entry of a step's stage names a key of params.yaml."""
+    params = yaml.safe_load((PROJECT_ROOT / "params.yaml").read_text())
+    for name, stage in _stages():
+        for key in stage["params"]:
+            if isinstance(key, str):
+                node = params
+                for part in key.split("."):
+                    assert isinstance(node, dict) and part in node, f"{name}: {key}"
+                    node = node[part]

@@ -54,7 +54,7 @@ def test_balance_system_has_eq3_as_theta_dot_row():
 
 def _balancing_data(config, tmp_path, csv_writer, noise: bool = True):
     """30 s of the synthetic human balancing the robot's pendulum, through the CSV reader."""
-    from pipeline.steps.layout import DEMO_SEED, rng_for
+    from pipeline.seeds import DEMO_SEED, rng_for
 
     human = config.demo.demonstrator
     rec = demonstrate_balancing(
@@ -132,7 +132,7 @@ def calibrated_job(tmp_path_factory):
     """The default job, seed 0, with the estimator's length calibrated whatever it comes out
     (no tolerance)."""
     from pipeline.config import compose
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     config = compose(["seed=0", "tracking=off", "robot.estimator.calibrate_tolerance=0"])
     folder = tmp_path_factory.mktemp("calibrated")
@@ -195,7 +195,7 @@ def test_the_estimator_is_calibrated_on_the_trials(calibrated_job, config):
 def through_servo_job(tmp_path_factory):
     """Seed 1 on the default robot with 0.035 s of servo lag, the default configuration."""
     from pipeline.config import compose
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     config = compose(["seed=1", "tracking=off", "robot.servo.lag_s=0.035"])
     folder = tmp_path_factory.mktemp("through_servo")

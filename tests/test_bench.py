@@ -15,7 +15,7 @@ KEYS = ("plan_parametric_one_pump_ms", "ipopt_parametric_one_pump_ms", "plan_vs_
         "ipopt_parametric_two_pump_ms", "plan_time_horizon_exponent", "lwr_query_ms_1k",
         "lwr_query_ms_10k", "lwr_query_size_exponent", "default_job_peak_mb", "import_max_s",
         "default_job_untracked_s", "default_job_compute_s", "default_job_overhead_ratio",
-        "tracking_cost_ratio", "plan_nonparametric_vs_parametric_ratio", "import_trial_s",
+        "tracking_cost_ratio", "plan_nonparametric_vs_parametric_ratio", "import_fit_s",
         "import_report_s")  # --quick leaves out the sweep and `dvc repro`
 
 
@@ -45,11 +45,12 @@ def test_the_quick_bench_writes_every_key(tmp_path):
 
 
 # The libraries a stage process may load before its work, beyond numpy, scipy, OmegaConf and
-# MuJoCo: a trial's python-control for the LQR (it brings matplotlib itself) and filterpy for
-# the estimator; MLflow and Rerun are loaded by the report's work, scikit-learn by the
-# nonparametric model's.
-HEAVY = {"sklearn", "control", "matplotlib", "filterpy", "mlflow", "rerun", "hydra"}
-ALLOWED = {"trial": {"control", "matplotlib", "filterpy"}, "run": {"hydra"}}
+# MuJoCo: fit's python-control for the LQR (it brings matplotlib itself), execute's filterpy
+# for the estimator, demonstrate's OpenCV to check a video; MLflow and Rerun are loaded by the
+# report's work, scikit-learn by the nonparametric model's.
+HEAVY = {"sklearn", "control", "matplotlib", "filterpy", "mlflow", "rerun", "hydra", "cv2"}
+ALLOWED = {"demonstrate": {"cv2"}, "fit": {"control", "matplotlib"}, "execute": {"filterpy"},
+           "run": {"hydra", "cv2"}}
 
 
 @pytest.mark.parametrize("name", bench.entry_points())

@@ -11,6 +11,7 @@ Everything in summary.json is compared except `runs.NOT_COMPARED` (the tracking 
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -22,7 +23,7 @@ from runs import Run, numbers, processes, read_summary, sweep_summaries
 
 from pipeline.bench import copy_project
 from pipeline.config import compose
-from pipeline.dvc_stages import write_params
+from pipeline.dvc_params import write_params
 
 SEED = 1  # succeeds on trial 2: imitation, then a plan on the learned model; cheap under DVC
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -62,7 +63,7 @@ def started(tmp_path_factory) -> Iterator[tuple[Path, dict[str, Run]]]:
 @pytest.fixture(scope="module")
 def reference(started, tmp_path_factory) -> dict:
     """summary.json of the in-process run of the default config with SEED (others run meanwhile)."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     folder = tmp_path_factory.mktemp("in_process")
     run_trials(compose([f"seed={SEED}"]), folder)
@@ -142,3 +143,30 @@ def test_a_second_dvc_repro_is_up_to_date_and_a_forced_report_keeps_dvc_lock(sta
     assert forced.returncode == 0, forced.stdout + forced.stderr
     assert (copy / "dvc.lock").read_bytes() == lock
     assert "Written" not in (copy / "outputs" / "report" / "report.md").read_text()
+
+
+def test_a_change_to_the_planner_re_runs_only_the_stages_that_import_it(started):
+    """After `dvc repro`, touching stages/plan/solver.py leaves demonstrate, ingest and fit@1
+    up to date in `dvc status` and changes plan@1 (and evaluate@1: adjust=auto replans);
+    putting it back leaves everything up to date again."""
+    root, runs = started
+    runs["dvc"].finish()
+    copy = root / "project"
+    solver = copy / "stages" / "plan" / "solver.py"
+    original = solver.read_text()
+    dvc = str(Path(sys.executable).parent / "dvc")
+    env = {**os.environ, "DVC_NO_ANALYTICS": "1"}
+
+    def changed() -> set[str]:
+        done = subprocess.run([dvc, "status", "--json"], cwd=copy, capture_output=True,
+                              text=True, env=env, check=True)
+        return set(json.loads(done.stdout))
+
+    try:
+        solver.write_text(original + "# touched\n")
+        touched = changed()
+    finally:
+        solver.write_text(original)
+    assert not touched & {"demonstrate", "ingest", "fit@1", "execute@1"}
+    assert {"plan@1", "plan@8", "evaluate@1", "report"} <= touched
+    assert changed() == set()

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from pipeline import io
-from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
+from pipeline.seeds import TRIAL_SEED, rng_for
+from pipeline.steps import layout
 from stages.evaluate.evaluation import balanced_seconds
 from stages.execute.settings import ExecutionSettings
 from stages.execute.trial import execute
@@ -78,7 +79,7 @@ def test_open_loop_trial_records_the_commands(config, demo, imitation_record):
 def test_hand_stays_in_the_workspace_in_the_trials(config, job):
     folder, summary = job
     for entry in summary["trials"]:
-        record = io.load_record(trial_dir(folder, entry["trial"]) / "record.npz")
+        record = io.load_record(folder / layout.record(entry["trial"]))
         # MuJoCo's joint limit is soft: allow it 5 mm of give, no more.
         assert np.abs(record.true_states[:, 2]).max() <= config.robot.hand.workspace_m + 0.005
 
@@ -89,8 +90,8 @@ def caught(config, job):
     folder, summary = job
     k = summary["trials_to_success"]
     assert summary["success"] and k is not None, summary["trials"]
-    plan = io.load_plan(trial_dir(folder, k) / "plan.npz")
-    balance = io.load_balance(trial_dir(folder, k) / "model.json")
+    plan = io.load_plan(folder / layout.plan(k))
+    balance = io.load_balance(folder / layout.model(k))
     return k, plan, balance
 
 

@@ -7,8 +7,8 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
-from pipeline.steps.demonstrate import demonstrated_pumps, designed_swing_up
-from pipeline.steps.sequence import DEMONSTRATE, INGEST
+from pipeline.steps.demonstrate import demonstrate, demonstrated_pumps, designed_swing_up
+from pipeline.steps.ingest import ingest
 from stages.errors import InputError
 from stages.ingest.feasibility import HandLimits, hand_demand, pumping_work, shortfall
 from stages.vocabulary import Demonstration
@@ -88,9 +88,9 @@ def test_the_warning_comes_before_trial_1(tmp_path, capsys):
     """The one-pump demonstration on the weak hand: one warning line, printed by the steps
     before the trials (nothing of trial 1 written yet), with the remedies that apply."""
     config = compose(WEAK)
-    DEMONSTRATE.run(config, tmp_path)
+    demonstrate(config, tmp_path)
     assert not capsys.readouterr().out.count("warning")
-    INGEST.run(config, tmp_path)
+    ingest(config, tmp_path)
     lines = capsys.readouterr().out.splitlines()
     assert len(lines) == 1 and not (tmp_path / "trials" / "1").exists()
     assert lines[0].startswith("warning: the demonstration asks the hand for ")
@@ -109,7 +109,7 @@ def test_the_default_job_fits_its_robot(demo):
 def test_auto_learns_on_the_weak_hand(tmp_path, capsys):
     """pumps=auto on the one-pump preset takes two pumps there and learns (seed 0: trial 3),
     where the one-pump demonstration stalls at 0.68 of the height for all 8 trials."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     config = compose([*WEAK, "demo.demonstrator.pumps=auto"])
     summary = run_trials(config, tmp_path)

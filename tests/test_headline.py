@@ -16,7 +16,7 @@ import pytest
 from joblib import Parallel, delayed
 
 from pipeline.config import compose
-from pipeline.steps.sequence import run_trials
+from pipeline.steps.loop import run_trials
 
 SEEDS = (100, 101, 102)  # outside the seeds 0-9 of the sweeps that settings were chosen on
 ONE_PUMP = ("model=parametric", "demo=one_pump", "adjust=delta_theta")

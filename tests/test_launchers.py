@@ -146,7 +146,7 @@ TRIALS = 1  # the imitation trial: each job is short, and still writes its whole
 @pytest.fixture(scope="module")
 def in_process(tmp_path_factory) -> Callable[[int], dict]:
     """summary.json of the in-process run of a seed (trials.max = TRIALS, tracking off), once."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     done: dict[int, dict] = {}
 

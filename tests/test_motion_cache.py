@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from pipeline import motion_cache
+from pipeline.seeds import DEMO_SEED, rng_for
 from pipeline.settings.task import capture
 from pipeline.steps.demonstrate import demonstrate, write_recording
-from pipeline.steps.layout import DEMO_SEED, rng_for
 from stages.ingest.demonstrator import demonstrate_swing_up
 
 

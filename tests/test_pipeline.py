@@ -14,7 +14,7 @@ from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 
 from pipeline.config import compose, validate
-from pipeline.dvc_stages import composed_params
+from pipeline.dvc_params import composed_params
 from pipeline.job import run_job
 from pipeline.project import PROJECT_ROOT
 
@@ -129,7 +129,7 @@ def test_default_job_end_to_end_with_tracking(tmp_path):
 @pytest.mark.slow
 def test_parametric_planner_succeeds_by_trial_3_for_most_seeds(tmp_path):
     """The paper's §6.1 on seeds 0-4: imitation fails below halfway, planning succeeds by 3."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     results = [run_trials(compose([f"seed={seed}", "tracking=off"]), tmp_path / str(seed))
                for seed in range(5)]

@@ -186,7 +186,7 @@ def test_the_cartpole_learns_to_swing_up_from_the_rescaled_demonstration(tmp_pat
     """The whole pipeline on the cart-pole model, the 0.18 m demonstration rescaled to its
     0.41 m pole: seed 2's imitation is caught and lost, and Eq. 1 fitted on it is the robot's
     pendulum (alpha2 = dt g / l = 0.40, not the demonstrator's 0.91)."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     config = compose([*CARTPOLE, "seed=2", "tracking=off", "demo.rescale=true"])
     summary = run_trials(config, tmp_path)

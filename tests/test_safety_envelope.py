@@ -14,9 +14,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
+from pipeline.seeds import TRIAL_SEED, rng_for
 from pipeline.settings.plan import planner as planner_settings
 from pipeline.steps.ingest import ingest_balance
-from pipeline.steps.layout import TRIAL_SEED, rng_for
 from stages.execute.envelope import braking_envelope
 from stages.execute.trial import execute
 from stages.fit.balance import fit_balance

@@ -15,9 +15,10 @@ from pipeline import io
 from pipeline.config import StudyMode, compose, compose_robustness
 from pipeline.plants import apply_plant
 from pipeline.robustness import CEM, main
+from pipeline.seeds import TRIAL_SEED, rng_for
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
 from pipeline.settings.execute import execution as execution_settings
-from pipeline.steps.layout import TRIAL_SEED, rng_for, trial_dir
+from pipeline.steps import layout
 from stages.errors import InputError
 from stages.evaluate.evaluation import balanced_at_end
 from stages.execute.trial import execute, frame_kicks, kick_schedule
@@ -91,8 +92,8 @@ def caught(config, job):
     folder, summary = job
     k = summary["trials_to_success"]
     assert k is not None, summary["trials"]
-    return (k, io.load_plan(trial_dir(folder, k) / "plan.npz"),
-            io.load_balance(trial_dir(folder, k) / "model.json"))
+    return (k, io.load_plan(folder / layout.plan(k)),
+            io.load_balance(folder / layout.model(k)))
 
 
 def pushed(config, caught, times: list[float], kicks: list[float]):
@@ -106,7 +107,7 @@ def pushed(config, caught, times: list[float], kicks: list[float]):
 def test_an_empty_disturbance_changes_nothing(config, job, caught):
     """With no kick (or a zero one, or one after the trial's end) the record is the job's."""
     k = caught[0]
-    written = io.load_record(trial_dir(job[0], k) / "record.npz")
+    written = io.load_record(job[0] / layout.record(k))
     for times, kicks in (([], []), ([1.0], [0.0]), ([60.0], [3.0])):
         record = pushed(config, caught, times, kicks)
         for name in ("true_states", "estimated", "commanded", "mode"):

@@ -61,7 +61,7 @@ def test_an_unmodified_model_learns_at_its_timestep(tmp_path, capsys, timestep):
     """The two-pump demonstration, rescaled to the 1 m pole, learns on trial 2 (seed 0); the
     replaced timestep is said once, and the demonstration fits the 4.5 m/s^2 hand (no
     warning)."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     overrides, path = _model(tmp_path, timestep)
     config = compose([*overrides, "demo=two_pump", "demo.rescale=true", "seed=0",

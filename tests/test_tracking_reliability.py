@@ -301,7 +301,7 @@ def test_a_run_of_other_code_is_not_reused(tmp_path):
 @pytest.mark.slow
 def test_dvc_report_stage_logs_a_config_once(tmp_path):
     """`python -m pipeline.dvc_report` twice on the same outputs: one parent run."""
-    from pipeline.steps.sequence import run_trials
+    from pipeline.steps.loop import run_trials
 
     uri = sqlite_uri(tmp_path)
     config = compose(["trials.max=1", f"tracking.uri={uri}", "tracking.experiment=dvc",

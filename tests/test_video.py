@@ -20,10 +20,10 @@ from videos import HAND_RGB, TIP_RGB, Scene, rms, write_video
 from pipeline import io
 from pipeline.colors import parse_color
 from pipeline.config import compose
-from pipeline.settings.ingest import video as video_settings
+from pipeline.settings.video import video as video_settings
+from pipeline.steps import layout
 from pipeline.steps.demonstrate import demonstrate, designed_swing_up
-from pipeline.steps.layout import VIDEO_JSON
-from pipeline.steps.sequence import run_trials
+from pipeline.steps.loop import run_trials
 from pipeline.tracking.recording import write_recordings
 from stages.errors import InputError
 from stages.ingest.recording import read_recording
@@ -152,7 +152,7 @@ def test_the_job_writes_the_tracked_demonstration_and_its_recording_shows_the_vi
     summary = run_trials(with_video(config, hard_video), job)
     t, theta, _ = read_recording(job / "demo" / "demonstration.csv")
     assert abs(theta[0] + np.pi) < 0.1 and t[1] == pytest.approx(1 / 60, abs=1e-6)
-    record = io.read_json(job / VIDEO_JSON)
+    record = io.read_json(job / layout.VIDEO_JSON)
     assert record["path"] == str(hard_video.resolve()) and record["fps"] == 30.0
     write_recordings(job, [entry["trial"] for entry in summary["trials"]])
     entities: dict[str, set[str]] = {}

@@ -13,7 +13,7 @@ from __future__ import annotations
 from datetime import date
 from pathlib import Path
 
-from pipeline import io
+from pipeline import atomic
 from pipeline.project import project_commit
 from pipeline.report.claims import claims_table
 from pipeline.report.configurations import Configuration, group
@@ -30,7 +30,7 @@ def write_report(jobs: list[Job], out: Path, source: str, stamped: bool = True) 
     change its hash on every run.
     """
     configurations = group(jobs)
-    with io.replaced_folder(out) as staging:
+    with atomic.replaced_folder(out) as staging:
         _write_contents(configurations, staging, source, len(jobs), stamped)
     return Path(out) / "report.md"
 
@@ -79,4 +79,4 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
                      "demonstration dotted, the imitation (trial 1) dashed, each later trial "
                      "solid. One job per configuration: the seed of median trials to success.")
         parts += figures
-    io.write_text(folder / "report.md", "\n\n".join(parts) + "\n")
+    atomic.write_text(folder / "report.md", "\n\n".join(parts) + "\n")

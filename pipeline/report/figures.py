@@ -5,7 +5,7 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from pipeline import io
+from pipeline import atomic
 from pipeline.report.configurations import Configuration, matching
 from pipeline.report.markdown import trials_text
 
@@ -57,7 +57,7 @@ def success_figure(configurations: list[Configuration], path: Path) -> None:
     ax.set_xlabel("trial of first success (dots: seeds; bar: median; red: no success)")
     ax.invert_yaxis()
     ax.grid(axis="x", color="0.9")
-    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
+    atomic.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=110))
 
 
 def learning_figures(configurations: list[Configuration], folder: Path) -> list[str]:

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from pipeline import io
 from pipeline.project import PROJECT_ROOT
+from pipeline.steps import layout
 from pipeline.tracking import default_store, flatten, sqlite_path
 from stages.errors import InputError
 
@@ -41,20 +42,20 @@ class Job:
 
 def job_at(folder: Path) -> Job:
     """The finished job in `folder` (its summary.json and figures/learning.png)."""
-    path = Path(folder) / "summary.json"
+    path = Path(folder) / layout.SUMMARY
     try:
         summary = io.read_json(path)
     except (OSError, ValueError) as error:
         raise InputError(f"{path}: not a readable summary.json ({error})") from None
     if not isinstance(summary, dict) or "config" not in summary or "trials" not in summary:
         raise InputError(f"{path}: not a job summary (expected keys config and trials)")
-    figure = path.parent / "figures" / "learning.png"
+    figure = path.parent / layout.LEARNING_FIGURE
     return Job(summary, figure if figure.exists() else None)
 
 
 def jobs_from_folder(folder: Path) -> list[Job]:
     """Every finished job below `folder` (a `summary.json`; staging folders are skipped)."""
-    return [job_at(path.parent) for path in sorted(Path(folder).rglob("summary.json"))
+    return [job_at(path.parent) for path in sorted(Path(folder).rglob(layout.SUMMARY))
             if not any(part.startswith(".") for part in path.relative_to(folder).parts)]
 
 
@@ -84,13 +85,13 @@ def jobs_from_mlflow(experiment: str, uri: str, download_to: Path) -> list[Job]:
         target.mkdir(parents=True)
         try:
             summary_path = Path(download_artifacts(run_id=run.info.run_id,
-                                                   artifact_path="summary.json",
+                                                   artifact_path=layout.SUMMARY,
                                                    dst_path=str(target), tracking_uri=uri))
         except Exception:  # noqa: BLE001 - a run without its summary is not a finished job
             continue
         try:
             figure = Path(download_artifacts(run_id=run.info.run_id,
-                                             artifact_path="figures/learning.png",
+                                             artifact_path=layout.LEARNING_FIGURE,
                                              dst_path=str(target), tracking_uri=uri))
         except Exception:  # noqa: BLE001 - the figure is optional
             figure = None

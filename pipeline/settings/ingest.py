@@ -1,13 +1,12 @@
-"""The settings of ingestion: a demonstration's rescaling, a video's tracking, the synthetic
-balancing data's pendulum."""
+"""The settings of ingestion: a demonstration's rescaling, the synthetic balancing data's
+pendulum, the hand's limits a demonstration is checked against."""
 
 from __future__ import annotations
 
-from pipeline.colors import parse_color
 from pipeline.config import Config
-from pipeline.settings.robot import robot_pendulum_length
-from stages.ingest.markers import MarkerColor
-from stages.ingest.video import VideoSettings
+from pipeline.settings.robot import robot, robot_pendulum_length
+from stages.execute.world import FORCE_SHARE, World, build_world
+from stages.ingest.feasibility import HandLimits
 
 
 def demo_pendulum_length(config: Config) -> float:
@@ -25,26 +24,18 @@ def demo_length_ratio(config: Config) -> float:
     return target / demo_pendulum_length(config)
 
 
-def video(config: Config) -> VideoSettings:
-    """How the video of `demo.video.path` is tracked (colours validated with the config)."""
-    v = config.demo.video
-
-    def marker(value: object) -> MarkerColor:
-        """One marker's colour and what counts as its pixel."""
-        rgb = parse_color(value)
-        assert rgb is not None  # the config's validation refused any other value
-        return MarkerColor(rgb, v.hue_tolerance_deg, v.min_saturation, v.min_value,
-                           v.min_area_px)
-
-    return VideoSettings(hand=marker(v.hand_color), tip=marker(v.tip_color),
-                         marker_distance_m=v.marker_distance_m,
-                         max_lost_fraction=v.max_lost_fraction,
-                         max_distance_variation=v.max_distance_variation,
-                         start_s=v.start_s, end_s=v.end_s)
-
-
 def balancing_length(config: Config) -> float:
     """The pendulum the synthetic balancing data are recorded with: the robot's (§5)."""
     human = config.demo.demonstrator
     return robot_pendulum_length(config) if human.balance_length_m is None \
         else human.balance_length_m
+
+
+def hand_limits(config: Config, world: World | None = None) -> HandLimits:
+    """What the robot's hand gives (from `world`, the robot's own, if given), and whence."""
+    world = world or build_world(robot(config))
+    if config.robot.hand.accel_limit_m_s2 is not None or world.force_limit is None:
+        origin = "robot.hand.accel_limit_m_s2"
+    else:
+        origin = f"{FORCE_SHARE:.0%} of {world.force_limit:g} N over {world.moving_mass:.3g} kg"
+    return HandLimits(accel=world.accel_limit, workspace=world.workspace, origin=origin)

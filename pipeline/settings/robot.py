@@ -1,4 +1,4 @@
-"""The robot as the stages see it: its description, its pendulum's length, its hand's limits."""
+"""The robot as the stages see it: its description and its pendulum's length."""
 
 from __future__ import annotations
 
@@ -6,8 +6,7 @@ import dataclasses
 
 from pipeline.config import Config
 from pipeline.project import user_path
-from stages.execute.world import FORCE_SHARE, World, build_world, pendulum_length
-from stages.ingest.feasibility import HandLimits
+from stages.execute.world import pendulum_length
 from stages.robot import RobotSettings
 
 
@@ -26,13 +25,3 @@ def robot(config: Config, estimator_length_m: float | None = None) -> RobotSetti
 def robot_pendulum_length(config: Config) -> float:
     """The robot's pendulum length (its Kalman filter's, or its model's I / (m l_c))."""
     return pendulum_length(robot(config))
-
-
-def hand_limits(config: Config, world: World | None = None) -> HandLimits:
-    """What the robot's hand gives (from `world`, the robot's own, if given), and whence."""
-    world = world or build_world(robot(config))
-    if config.robot.hand.accel_limit_m_s2 is not None or world.force_limit is None:
-        origin = "robot.hand.accel_limit_m_s2"
-    else:
-        origin = f"{FORCE_SHARE:.0%} of {world.force_limit:g} N over {world.moving_mass:.3g} kg"
-    return HandLimits(accel=world.accel_limit, workspace=world.workspace, origin=origin)

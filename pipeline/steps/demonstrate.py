@@ -7,16 +7,16 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic
 from pipeline.config import AUTO_PUMPS, PUMPS, Config
 from pipeline.motion_cache import cached_motion, motion_key
 from pipeline.project import user_path
-from pipeline.settings.ingest import balancing_length, demo_length_ratio
-from pipeline.settings.robot import hand_limits
+from pipeline.seeds import DEMO_SEED, rng_for
+from pipeline.settings.ingest import balancing_length, demo_length_ratio, hand_limits
 from pipeline.settings.robot import robot as robot_settings
 from pipeline.settings.task import capture as capture_region
+from pipeline.steps import layout
 from pipeline.steps.ingest import ingest_balance, ingest_swing_up
-from pipeline.steps.layout import DEMO_SEED, rng_for
 from pipeline.video_demo import summary_line, tracked_demonstration, write_video_files
 from stages.errors import InputError
 from stages.execute.world import World, build_world
@@ -49,7 +49,7 @@ def write_recording(path: Path, recording: Recording) -> None:
     """The documented CSV format: header t,theta,x; s, rad, m."""
     rows = np.column_stack([recording.t, recording.theta, recording.x])
     lines = ["t,theta,x"] + [f"{t:.6f},{th:.6f},{x:.6f}" for t, th, x in rows]
-    io.write_text(path, "\n".join(lines) + "\n")
+    atomic.write_text(path, "\n".join(lines) + "\n")
 
 
 def copy_user_file(config: Config, source: str, target: Path,
@@ -60,7 +60,7 @@ def copy_user_file(config: Config, source: str, target: Path,
     """
     path = user_path(source)
     check(config, path)
-    io.write_bytes(target, path.read_bytes())
+    atomic.write_bytes(target, path.read_bytes())
 
 
 def designed_swing_up(config: Config, pumps: int | None = None) -> Recording:
@@ -114,8 +114,8 @@ def demonstrate(config: Config, job: Path) -> tuple[Path, Path]:
     if world is not None and world.timestep_note:
         print(world.timestep_note, flush=True)
     d, human = config.demo, config.demo.demonstrator
-    swing_path = Path(job) / "demo" / "demonstration.csv"
-    balance_path = Path(job) / "demo" / "balancing.csv"
+    swing_path = Path(job) / layout.DEMO_SWING_UP
+    balance_path = Path(job) / layout.DEMO_BALANCING
     # Tracked and checked before anything is written: a refused video leaves no job files.
     video = tracked_demonstration(config) if d.video.path else None
     if d.path:

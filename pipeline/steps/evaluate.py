@@ -12,7 +12,7 @@ from pipeline.settings.evaluate import adjust as adjust_settings
 from pipeline.settings.evaluate import evaluation as evaluation_settings
 from pipeline.settings.fit import trial_smoothing
 from pipeline.settings.task import reward as reward_weights
-from pipeline.steps.layout import learner_before, trial_dir, write_database
+from pipeline.steps import layout
 from pipeline.steps.plan import planning_inputs
 from stages.evaluate.adjust import ParameterChoice
 from stages.evaluate.choice import choose_parameter
@@ -24,12 +24,12 @@ from stages.fit.rows import training_rows
 
 def evaluate(config: Config, job: Path, k: int) -> None:
     """Trial k's evaluation.json, learner.json and database.npz."""
-    folder = trial_dir(job, k)
-    previous = io.read_npz(trial_dir(job, k - 1) / "database.npz")
+    job = Path(job)
+    previous = io.read_npz(job / layout.database(k - 1))
     previous_db, hand = previous["rows"], str(previous["hand_from"])
-    record = io.load_record(folder / "record.npz")
-    the_plan = io.load_plan(folder / "plan.npz")
-    model = io.load_model(folder / "model.json")
+    record = io.load_record(job / layout.record(k))
+    the_plan = io.load_plan(job / layout.plan(k))
+    model = io.load_model(job / layout.model(k))
     evaluation = evaluate_trial(record, the_plan, evaluation_settings(config))
     adjust = adjust_settings(config)
     chooser = None
@@ -41,11 +41,11 @@ def evaluate(config: Config, job: Path, k: int) -> None:
             return choose_parameter(inputs.replan, the_plan, record, inputs.model, inputs.rows,
                                     adjust, reward_weights(config), direction)
 
-    learner = next_learner_state(learner_before(job, k), k, the_plan, model, record, evaluation,
-                                 adjust, config.capture.angle_rad, chooser,
-                                 io.load_estimator_length(folder / "model.json"))
-    io.write_json(folder / "evaluation.json", evaluation)
-    io.write_json(folder / "learner.json", learner)
+    learner = next_learner_state(io.load_learner(job / layout.learner(k - 1)), k, the_plan,
+                                 model, record, evaluation, adjust, config.capture.angle_rad,
+                                 chooser, io.load_estimator_length(job / layout.model(k)))
+    io.write_json(job / layout.evaluation(k), evaluation)
+    io.write_json(job / layout.learner(k), learner)
     m = config.model
     residuals = previous["hand_residuals"]
     smoothing = trial_smoothing(config)
@@ -54,4 +54,4 @@ def evaluate(config: Config, job: Path, k: int) -> None:
                                      plain(m.angle_at), m.window_frames, m.auto_residual_ratio)
         residuals = [measured["commands"], measured["encoders"]]
     rows = training_rows(record, k, smoothing, m.after_plan_s, hand)
-    write_database(folder / "database.npz", np.vstack([previous_db, rows]), hand, residuals)
+    io.write_database(job / layout.database(k), np.vstack([previous_db, rows]), hand, residuals)

@@ -11,7 +11,7 @@ from pipeline import io
 from pipeline.config import Config, plain
 from pipeline.settings.fit import local_model as local_model_settings
 from pipeline.settings.robot import robot_pendulum_length
-from pipeline.steps.layout import trial_dir
+from pipeline.steps import layout
 from stages.fit.balance import fit_balance
 from stages.fit.parametric import fit_parametric
 from stages.fit.servo import fit_servo, plannable_servo
@@ -21,19 +21,20 @@ from stages.vocabulary import FRAME_DT, GRAVITY, BalanceData, BalancePolicy
 
 def fit(config: Config, job: Path, k: int) -> None:
     """Trial k's model.json: task model, balance policy and the estimator's pendulum length."""
-    database = io.read_npz(trial_dir(job, k - 1) / "database.npz")
+    job = Path(job)
+    database = io.read_npz(job / layout.database(k - 1))
     rows = database["rows"]
     model = fit_task_model(plain(config.model.kind), rows, plain(config.model.angle_at),
                            config.model.window_frames, local_model_settings(config))
     # The earlier trials' records are read only where the servo model is used
     # (balance.servo_model, model.hand_from).
     through_servo = str(database["hand_from"]) == "encoders"
-    records = ([io.load_record(trial_dir(job, j) / "record.npz") for j in range(1, k)]
+    records = ([io.load_record(job / layout.record(j)) for j in range(1, k)]
                if config.balance.servo_model or through_servo else [])
     servo = fit_servo(records) if records else None  # one fit for both of its uses
     if through_servo and servo is not None:
         model = dataclasses.replace(model, servo=plannable_servo(servo))
-    io.write_json(trial_dir(job, k) / "model.json", {
+    io.write_json(job / layout.model(k), {
         "task_model": model, "balance": balance_policy(config, job, servo),
         "estimator_length_m": estimator_length(config, rows)})
 
@@ -62,7 +63,7 @@ def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -
     """The balance policy (Eqs. 3-5) fitted to the job's ingested balancing data; with
     `balance.servo_model`, for `servo`, the servo seen in the trial records so far
     (`stages.fit.fit_servo`; None before the first trial)."""
-    b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
+    b = io.read_npz(Path(job) / layout.BALANCING)
     return fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
                        list(config.balance.q), config.balance.r,
                        servo if config.balance.servo_model else None)

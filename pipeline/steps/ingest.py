@@ -8,9 +8,8 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import Config, plain
-from pipeline.settings.ingest import demo_length_ratio
-from pipeline.settings.robot import hand_limits
-from pipeline.steps.layout import trial_dir, write_database
+from pipeline.settings.ingest import demo_length_ratio, hand_limits
+from pipeline.steps import layout
 from stages.fit.rows import ROW_COLUMNS
 from stages.ingest.balancing import ingest_balancing
 from stages.ingest.demonstration import ingest_demonstration
@@ -49,15 +48,14 @@ def feasibility_warning(config: Config, demo: Demonstration) -> str | None:
 def ingest(config: Config, job: Path) -> None:
     """The job's demonstration files ingested, and the initial learner state, as files."""
     job = Path(job)
-    demo = ingest_swing_up(config, job / "demo" / "demonstration.csv")
-    balancing = ingest_balance(config, job / "demo" / "balancing.csv")
+    demo = ingest_swing_up(config, job / layout.DEMO_SWING_UP)
+    balancing = ingest_balance(config, job / layout.DEMO_BALANCING)
     warning = feasibility_warning(config, demo)
     if warning:
         print(warning, flush=True)  # the last step before trial 1: learning goes on
-    io.save_demonstration(job / "ingest" / "demonstration.npz", demo)
-    io.write_npz(job / "ingest" / "balancing.npz", source=balancing.source,
-                 states=balancing.states, accel=balancing.accel)
-    start = trial_dir(job, 0)
-    write_database(start / "database.npz", np.empty((0, len(ROW_COLUMNS))),
-                   plain(config.model.hand_from))
-    io.write_json(start / "learner.json", LearnerState())
+    io.save_demonstration(job / layout.DEMONSTRATION, demo)
+    io.write_npz(job / layout.BALANCING, source=balancing.source, states=balancing.states,
+                 accel=balancing.accel)
+    io.write_database(job / layout.database(0), np.empty((0, len(ROW_COLUMNS))),
+                      plain(config.model.hand_from))
+    io.write_json(job / layout.learner(0), LearnerState())

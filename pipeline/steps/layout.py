@@ -1,61 +1,89 @@
-"""Where a job's files live, the random streams of its seed, and the training database file."""
+"""Where a job's files live: the one module that spells a job folder's paths.
+
+A path is relative to the job folder (`outputs/` for `dvc repro`, Hydra's job folder for a
+run). A trial's paths take its number, or a placeholder for one (dvc.yaml's `${key}`), so the
+step declarations and dvc.yaml are written from these functions too. Standard library only:
+a DVC stage that skips a trial reads and writes through it and loads nothing else.
+
+    demo/demonstration.csv, demo/balancing.csv   the recorded demonstrations (synthetic ones)
+    demo/video.json, demo/video_tracks.npz       a video demonstration's record and markers
+    ingest/demonstration.npz, ingest/balancing.npz
+    trials/0/learner.json, trials/0/database.npz  the state before trial 1
+    trials/K/model.json, plan.npz, record.npz, evaluation.json, learner.json, database.npz
+    trials/K/trial.png, trials/K/trial.rrd        a trial's figure and recording
+    summary.json, metrics.json, timings.json, figures/learning.png, plots/*.csv, report/,
+    swingup.rrd                                   the job's results
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from pathlib import Path
+Trial = int | str  # a trial's number, or a placeholder for it
 
-import numpy as np
-
-from pipeline import io
-from pipeline.config import Config
-from stages.vocabulary import LearnerState
-
-DEMO_SEED, TRIAL_SEED = 1, 2  # streams of the seed: demonstrator noise, trial vision noise
+DEMO = "demo"
+DEMO_SWING_UP = "demo/demonstration.csv"
+DEMO_BALANCING = "demo/balancing.csv"
 # A video demonstration's record (its path, frame rate, scale) and marker pixels per frame
 # (`pipeline.video_demo`), for the Rerun recording.
 VIDEO_JSON, VIDEO_TRACKS = "demo/video.json", "demo/video_tracks.npz"
+INGEST = "ingest"
+DEMONSTRATION = "ingest/demonstration.npz"
+BALANCING = "ingest/balancing.npz"
+
+SUMMARY = "summary.json"
+METRICS = "metrics.json"
+TIMINGS = "timings.json"  # an in-process job's step times (the bench reads them)
+FIGURES = "figures"
+LEARNING_FIGURE = "figures/learning.png"
+PLOTS = "plots"
+REPORT = "report"
+RECORDING = "swingup.rrd"
 
 
-def rng_for(config: Config, stream: int, index: int = 0) -> np.random.Generator:
-    """A random generator determined by the config's seed, a stream and an index."""
-    return np.random.default_rng([config.seed, stream, index])
+def trial(k: Trial) -> str:
+    """Trial k's folder (0 holds the state before trial 1)."""
+    return f"trials/{k}"
 
 
-def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
-    """A job's video record and marker tracks, None if its demonstration is no video's."""
-    record = Path(job) / VIDEO_JSON
-    if not record.exists():
-        return None
-    return io.read_json(record), io.read_npz(Path(job) / VIDEO_TRACKS)
+def model(k: Trial) -> str:
+    """Trial k's fit: task model, balance policy, the estimator's pendulum length."""
+    return f"{trial(k)}/model.json"
 
 
-def trial_dir(job: Path, k: int) -> Path:
-    """Folder of trial k (0 holds the state before trial 1)."""
-    return Path(job) / "trials" / str(k)
+def plan(k: Trial) -> str:
+    """Trial k's plan and its target."""
+    return f"{trial(k)}/plan.npz"
 
 
-def trials_that_ran(job: Path, trials: list[int]) -> list[int]:
-    """The trials of the list that ran, in order: their evaluation is there and no skip marker
-    (DVC's unrolled trials after a success leave one), and so is their record."""
-    ran = []
-    for k in sorted(set(trials)):
-        folder = trial_dir(job, k)
-        verdict = folder / "evaluation.json"
-        if verdict.exists() and (folder / "record.npz").exists() \
-                and not io.read_json(verdict).get("skipped", False):
-            ran.append(k)
-    return ran
+def record(k: Trial) -> str:
+    """Trial k's record on the robot."""
+    return f"{trial(k)}/record.npz"
 
 
-def learner_before(job: Path, k: int) -> LearnerState:
-    """The learner state after trial k-1."""
-    return io.load_learner(trial_dir(job, k - 1) / "learner.json")
+def evaluation(k: Trial) -> str:
+    """Trial k's verdict."""
+    return f"{trial(k)}/evaluation.json"
 
 
-def write_database(path: Path, rows: np.ndarray, hand_from: str,
-                   hand_residuals: Sequence[float] = (np.nan, np.nan)) -> None:
-    """The training database: the rows, what their u is (`model.hand_from`; auto until the
-    first trial decides) and the Eq. 1 residuals (commands, encoders) auto decided on."""
-    io.write_npz(path, rows=rows, hand_from=hand_from, hand_residuals=np.asarray(hand_residuals,
-                                                                               dtype=float))
+def learner(k: Trial) -> str:
+    """The learner state after trial k."""
+    return f"{trial(k)}/learner.json"
+
+
+def database(k: Trial) -> str:
+    """The training rows of trials 1..k."""
+    return f"{trial(k)}/database.npz"
+
+
+def trial_figure(k: Trial) -> str:
+    """Trial k's figure."""
+    return f"{trial(k)}/trial.png"
+
+
+def trial_recording(k: Trial) -> str:
+    """Trial k's Rerun recording."""
+    return f"{trial(k)}/trial.rrd"
+
+
+def plot(name: str) -> str:
+    """A DVC plot file (`learning`, `theta`, `x`)."""
+    return f"{PLOTS}/{name}.csv"

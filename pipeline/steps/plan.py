@@ -10,7 +10,7 @@ import numpy as np
 from pipeline import io
 from pipeline.config import Config
 from pipeline.settings.plan import planner as planner_settings
-from pipeline.steps.layout import learner_before, trial_dir
+from pipeline.steps import layout
 from stages.plan.settings import PlannerSettings
 from stages.plan.swing_up import imitation_plan, plan_swing_up
 from stages.plan.target import adjusted_target
@@ -26,7 +26,7 @@ def plan(config: Config, job: Path, k: int) -> None:
                                                 **task_parameters(inputs.learner)))
     else:
         result = inputs.replan(task_parameters(inputs.learner))
-    io.save_plan(trial_dir(job, k) / "plan.npz", result)
+    io.save_plan(Path(job) / layout.plan(k), result)
 
 
 @dataclass(frozen=True)
@@ -49,11 +49,12 @@ class PlanningInputs:
 
 def planning_inputs(config: Config, job: Path, k: int) -> PlanningInputs:
     """The inputs of trial k's plan, read from the job's files."""
-    demo = io.load_demonstration(Path(job) / "ingest" / "demonstration.npz")
-    learner = learner_before(job, k)
+    job = Path(job)
+    demo = io.load_demonstration(job / layout.DEMONSTRATION)
+    learner = io.load_learner(job / layout.learner(k - 1))
     last = demo.swing_accel if learner.last_plan is None else np.array(learner.last_plan)
-    model_path = trial_dir(job, k) / "model.json"
+    model_path = job / layout.model(k)
     return PlanningInputs(
         demo=demo, learner=learner, model=io.load_model(model_path),
-        rows=io.read_npz(trial_dir(job, k - 1) / "database.npz")["rows"], last_accel=last,
+        rows=io.read_npz(job / layout.database(k - 1))["rows"], last_accel=last,
         settings=planner_settings(config, io.load_balance(model_path)))

@@ -9,15 +9,16 @@ import numpy as np
 from pipeline import io
 from pipeline.config import Config
 from pipeline.project import code_digest
-from pipeline.steps.layout import trial_dir, trials_that_ran
+from pipeline.steps import layout
+from pipeline.steps.skip import trials_that_ran
 
 
 def trial_summary(job: Path, k: int) -> dict:
     """The per-trial entry of summary.json of a trial that ran."""
-    folder = trial_dir(job, k)
-    evaluation = io.read_json(folder / "evaluation.json")
-    model = io.read_json(folder / "model.json")["task_model"]
-    the_plan = io.load_plan(folder / "plan.npz")
+    job = Path(job)
+    evaluation = io.read_json(job / layout.evaluation(k))
+    model = io.read_json(job / layout.model(k))["task_model"]
+    the_plan = io.load_plan(job / layout.plan(k))
     return {
         "trial": k, "kind": the_plan.kind, "success": evaluation["success"],
         "outcome": evaluation["outcome"], "max_height": evaluation["max_height"],
@@ -31,17 +32,17 @@ def trial_summary(job: Path, k: int) -> dict:
         "cost": evaluation["cost"], "plan_cost": None if np.isnan(the_plan.cost) else the_plan.cost,
         "transition_deviation": evaluation["transition_deviation"],
         "balanced_s": evaluation["balanced_s"],
-        **learner_entry(folder, k),
+        **learner_entry(job, k),
         "plan_reaches_capture": the_plan.reaches_capture,
     }
 
 
-def learner_entry(folder: Path, k: int) -> dict:
+def learner_entry(job: Path, k: int) -> dict:
     """Trial k's verdicts from the learner history: stalled, why, the plan change, the task
     parameter the search moved for this trial (`searched`), and, on the trial after which
     adjust=auto chose one, that parameter (`chosen`) and each candidate's score."""
-    entry = next((h for h in io.read_json(folder / "learner.json")["history"] if h["trial"] == k),
-                 {})
+    history = io.read_json(Path(job) / layout.learner(k))["history"]
+    entry = next((h for h in history if h["trial"] == k), {})
     choice = entry.get("choice") or {}
     return {"stalled": entry.get("stalled", False),
             "stall_reasons": ",".join(entry.get("stall_reasons", [])),
@@ -62,7 +63,7 @@ def summarize(config: Config, job: Path, n_trials: int) -> dict:
         "success": success is not None, "trials_to_success": success, "trials": trials,
     }
     job = Path(job)
-    io.write_json(job / "summary.json", summary)
+    io.write_json(job / layout.SUMMARY, summary)
     last = trials[-1] if trials else {}
     metrics = {
         "success": summary["success"], "trials_to_success": success,
@@ -72,5 +73,5 @@ def summarize(config: Config, job: Path, n_trials: int) -> dict:
         "final_terminal_velocity": last.get("terminal_velocity"),
         "imitation_max_height": trials[0]["max_height"] if trials else None,
     }
-    io.write_json(job / "metrics.json", {name: io.printed(v) for name, v in metrics.items()})
+    io.write_json(job / layout.METRICS, {name: io.printed(v) for name, v in metrics.items()})
     return summary

@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from pipeline.config import job_name
+from pipeline.steps import layout
 from pipeline.tracking.names import trial_title
 
 HEIGHT_SCALE = "0 hanging, 1 upright"
-JOB_RRD, TRIAL_RRD = "swingup.rrd", "trial.rrd"
 
 
 def _verdict(summary: dict) -> str:
@@ -36,7 +36,7 @@ def job_description(summary: dict, job_dir: Path, recorded: bool, timed: bool) -
     lines += [f"| {t['trial']} | {t['kind']} | {t['outcome']} | "
               f"{t['max_height']:.2f} |" for t in summary["trials"]]
     if recorded:
-        lines += ["", _open_line(Path(job_dir) / JOB_RRD, "every trial (a tab each)")]
+        lines += ["", _open_line(Path(job_dir) / layout.RECORDING, "every trial (a tab each)")]
     lines += ["", "Times: this run spans the job, from its first step to the end of its logging; "
                  "each trial's run spans the wall-clock time the job spent on that trial."
                  if timed else
@@ -51,7 +51,7 @@ def trial_description(trial: dict, job_dir: Path, recorded: bool, timed: bool) -
     lines = [f"**{trial_title(trial)}**: highest point {trial['max_height']:.2f} "
              f"({HEIGHT_SCALE}), balanced {trial.get('balanced_s') or 0:.1f} s."]
     if recorded:
-        lines.append(_open_line(Path(job_dir) / "trials" / str(k) / TRIAL_RRD, "this trial"))
+        lines.append(_open_line(Path(job_dir) / layout.trial_recording(k), "this trial"))
     lines.append("Times: the wall-clock time the job spent on this trial (fit, plan, execute, "
                  "evaluate), not the simulated time." if timed else
                  "Times: those of the logging; the trial ran as a DVC stage, which keeps no "

@@ -15,12 +15,13 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.config import job_name
-from pipeline.steps.layout import trials_that_ran, video_of
+from pipeline.steps import layout
+from pipeline.steps.skip import trials_that_ran
 from pipeline.tracking.names import trial_title
 from pipeline.tracking.video_view import ROOT as VIDEO_ROOT
-from pipeline.tracking.video_view import log_video, video_view
+from pipeline.tracking.video_view import log_video, video_of, video_view
 from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
@@ -64,9 +65,9 @@ class _Trial:
 
 def _load_trial(job: Path, entry: dict, demo) -> _Trial:
     """Trial entry["trial"]'s record and plan from its folder."""
-    folder = Path(job) / "trials" / str(entry["trial"])
-    record = io.load_record(folder / "record.npz")
-    plan = io.load_plan(folder / "plan.npz")
+    job, k = Path(job), entry["trial"]
+    record = io.load_record(job / layout.record(k))
+    plan = io.load_plan(job / layout.plan(k))
     longest = max(len(plan.states), len(plan.target.states)) - 1
     return _Trial(entry, record, plan, float(max(record.t[-1], demo.t[-1], longest * FRAME_DT)))
 
@@ -193,7 +194,7 @@ def _save_recording(path: Path, application: str, name: str, properties: dict[st
     """Write one .rrd atomically under a fresh recording id, `properties` as its properties."""
     import rerun as rr
 
-    with io.atomic_output(Path(path)) as tmp:
+    with atomic.atomic_output(Path(path)) as tmp:
         # a fresh id per file: the viewer merges files of one id into one recording
         rec = rr.RecordingStream(application, recording_id=uuid.uuid4())
         rec.save(str(tmp), default_blueprint=blueprint)
@@ -209,14 +210,14 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
     import rerun.blueprint as rrb
 
     job = Path(job)
-    summary_path = job / "summary.json"
+    summary_path = job / layout.SUMMARY
     summary = io.read_json(summary_path) if summary_path.exists() else {}
     config = summary.get("config", {})
     name = job_name(config) if config else job.name
     properties = {"job": name, **{key: summary[key] for key in ("config_digest", "code_digest")
                                   if summary.get(key)}}
     geometry = _geometry(config)
-    demo = io.load_demonstration(job / "ingest" / "demonstration.npz")
+    demo = io.load_demonstration(job / layout.DEMONSTRATION)
     ran = trials_that_ran(job, trials)
     # a trial missing from the summary is titled by its number alone
     entries = {k: {"trial": k} for k in ran} | {
@@ -225,7 +226,7 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
 
     for trial in loaded:
         k = trial.entry["trial"]
-        _save_recording(job / "trials" / str(k) / "trial.rrd", application,
+        _save_recording(job / layout.trial_recording(k), application,
                         f"{name} {trial_title(trial.entry)}", {**properties, "trial": str(k)},
                         rrb.Blueprint(_trial_view(trial)),
                         lambda rec, trial=trial: _log_trial(rec, trial, demo, geometry))
@@ -241,7 +242,7 @@ def write_recordings(job: Path, trials: list[int], application: str = "swingup")
             for name, index in (("theta", THETA), ("x", X)):
                 _series(rec, f"{VIDEO_ROOT}/{name}/demo", demo.t, demo.states[:, index], "demo")
 
-    path = job / "swingup.rrd"
+    path = job / layout.RECORDING
     # the video's tab after the trials'; the last trial opens first: the one the job ended on
     views = [_trial_view(trial) for trial in loaded] + ([video_view()] if video else [])
     blueprint = rrb.Blueprint(rrb.Tabs(*views, active_tab=len(loaded) - 1)) if views else None

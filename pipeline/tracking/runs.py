@@ -21,7 +21,7 @@ from pipeline.config import job_name
 from pipeline.errors import signals_deferred
 from pipeline.pause import pause_point
 from pipeline.project import project_commit
-from pipeline.steps.sequence import TIMINGS
+from pipeline.steps import layout
 from pipeline.tracking.description import job_description, trial_description
 from pipeline.tracking.names import trial_title
 from pipeline.tracking.params import flatten, nonempty, trial_metrics
@@ -29,8 +29,9 @@ from pipeline.tracking.store import CODE_TAG, DIGEST_TAG, ensure_store
 
 CHOICE_TAGS = ("model", "demo", "adjust", "robot", "seed")
 NOTE = "mlflow.note.content"  # the run's description in the MLflow UI (Markdown)
-TRIAL_FILES = ("trial.png", "record.npz", "plan.npz", "evaluation.json", "model.json",
-               "trial.rrd")
+# The files of a trial its run holds, as functions of the trial.
+TRIAL_FILES = (layout.trial_figure, layout.record, layout.plan, layout.evaluation, layout.model,
+               layout.trial_recording)
 
 # mlflow is imported inside the functions: it takes seconds to import, and `pipeline.tracking`
 # loads this module also where nothing is logged (a report of job folders, a DVC stage).
@@ -97,7 +98,7 @@ def _run(client, experiment_id: str, name: str, tags: dict[str, str],
 def _trial_times(job: Path) -> tuple[float | None, dict[int, tuple[float, float]]]:
     """When the job started and each trial ran (wall clock), from the job's timings.json;
     nothing for a job whose steps ran as DVC stages, which keep no wall times."""
-    path = job / TIMINGS
+    path = job / layout.TIMINGS
     if not path.is_file():
         return None, {}
     timings = io.read_json(path)
@@ -168,17 +169,16 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
         _log_batch(client, parent_id, params, metrics)
         for trial in summary["trials"]:
             k = trial["trial"]
-            folder = job / "trials" / str(k)
             child_tags = {**_trial_tags(trial, tags), "mlflow.parentRunId": parent_id,
                           NOTE: trial_description(trial, where, recorded, k in trial_times)}
             with _run(client, experiment_id, trial_title(trial), child_tags,
                       trial_times.get(k, (None, None))) as child_id:
                 child_params = {**params, "trial": str(k), "kind": str(trial["kind"])}
                 _log_batch(client, child_id, child_params, trial_metrics(trial))
-                _log_files(client, child_id, [folder / name for name in TRIAL_FILES])
+                _log_files(client, child_id, [job / path(k) for path in TRIAL_FILES])
             # A test may hold the job here, the parent RUNNING and a trial run logged
             # (pipeline.pause), to check a signal now ends the parent KILLED; else a no-op.
             pause_point("logging")
-        _log_files(client, parent_id, [job / "summary.json", rrd])
-        _log_files(client, parent_id, [job / "figures" / "learning.png"], "figures")
+        _log_files(client, parent_id, [job / layout.SUMMARY, rrd])
+        _log_files(client, parent_id, [job / layout.LEARNING_FIGURE], layout.FIGURES)
     return parent_id

@@ -14,11 +14,22 @@ from pathlib import Path
 
 import numpy as np
 
+from pipeline import io
+from pipeline.steps import layout
+
 ROOT = "demonstration"
 MP4_SUFFIXES = {".mp4", ".m4v"}  # what Rerun's AssetVideo decodes; others are sent as images
 IMAGE_FPS = 10.0  # other containers: at most this many frames a second ...
 IMAGE_WIDTH = 320  # ... at most this wide, JPEG-compressed, to keep the recording small
 LOST_COLOR = (150, 150, 150)  # a marker interpolated over frames where it was lost
+
+
+def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
+    """A job's video record and marker tracks, None if its demonstration is no video's."""
+    record = Path(job) / layout.VIDEO_JSON
+    if not record.exists():
+        return None
+    return io.read_json(record), io.read_npz(Path(job) / layout.VIDEO_TRACKS)
 
 
 def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -> None:

@@ -29,6 +29,7 @@ from typing import IO, Any
 from pipeline.config import Config, TrackingConfig
 from pipeline.errors import Interrupted, interruptible, signals_deferred
 from pipeline.project import PROJECT_ROOT, code_digest
+from pipeline.steps import layout
 from stages.errors import InputError
 
 READY, SKIP, ERROR, CRASH, DONE = "ready", "skip", "error", "crash", "done"
@@ -82,7 +83,7 @@ def log_finished_job(tracking: TrackingConfig, job: Path, ran: list[int],
     uri, _ = tracking_uri(tracking)
     check_server(uri)  # again: the server may have gone while the trials ran
     rrd = write_recordings(job, ran) if tracking.rerun else None
-    log_job(io.read_json(job / "summary.json"), job, uri, tracking.experiment, rrd, job_dir)
+    log_job(io.read_json(job / layout.SUMMARY), job, uri, tracking.experiment, rrd, job_dir)
 
 
 class TrackingWorker:

@@ -16,19 +16,18 @@ staging folder and moved into place whole.
 from __future__ import annotations
 
 import dataclasses
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from pipeline import atomic, io
-from pipeline.cem import CemSettings
 from pipeline.config import Config, RobustnessConfig
-from pipeline.machine import machine, run_line
+from pipeline.machine import run_line
 from pipeline.plants import Plant
-from pipeline.project import code_digest, project_commit
 from pipeline.report import table as markdown_table
-from pipeline.robustness import CEM, Task, run_tasks, workers
+from pipeline.study import CEM, Task, baseline_budget, run_header, run_tasks
 
 # Issue 11's target for the default learner's score.
 TARGET_SCORE = 0.9
@@ -70,8 +69,7 @@ def run_benchmark(study: RobustnessConfig, configs: dict[str, Config], out: Path
     """Run the benchmark for the first learner configuration and the baseline, write its
     files into `out`, print the score; the results."""
     learner, config = next(iter(configs.items()))
-    c = study.cem
-    small = CemSettings(study.trials, c.population, c.elites, c.sigma_m_s2, c.std_smoothing)
+    small = baseline_budget(study)
     jobs = one_at_a_time(study, config)
     # The baseline's jobs first: they take longer, and the pool ends more evenly.
     todo = ([Task(plant, CEM, config, small) for _, _, plant in jobs]
@@ -81,9 +79,7 @@ def run_benchmark(study: RobustnessConfig, configs: dict[str, Config], out: Path
     for task, result in zip(todo, outcomes, strict=True):
         by_job[task.plant.index][task.method] = result
     results = {
-        "date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"), "commit": project_commit(),
-        "machine": machine(), "code_digest": code_digest(), "workers": workers(study.n_jobs),
-        "wall_time_s": wall, "study": study.as_dict(), "learner": learner,
+        **run_header(study, wall), "learner": learner,
         "methods": [learner, CEM],
         "jobs": [{"criterion": criterion, "value": value, "seed": plant.seed,
                   "plant": dataclasses.asdict(plant), "methods": by_job[plant.index]}
@@ -128,10 +124,6 @@ def _label(results: dict, method: str) -> str:
 
 def figure(results: dict, path: Path) -> None:
     """Bars: each criterion's success fraction, the learner beside the baseline."""
-    # matplotlib takes a second to import; only writing the benchmark's files draws.
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     fig = Figure(figsize=(10.0, 4.0), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.subplots()

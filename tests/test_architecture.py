@@ -178,3 +178,36 @@ def test_the_declared_params_are_keys_of_the_config():
                 for part in key.split("."):
                     assert isinstance(node, dict) and part in node, f"{name}: {key}"
                     node = node[part]
+
+
+def test_no_module_imports_one_that_imports_it_back():
+    """The project's import graph (imports at the top and in functions, each module named; a
+    package's own __init__ re-exporting its modules aside) has no cycle."""
+    modules = {}
+    for path in _sources(*PACKAGES):
+        parts = path.relative_to(PROJECT_ROOT).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        named = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                named |= {f"{node.module}.{a.name}" for a in node.names} | {node.module}
+            elif isinstance(node, ast.Import):
+                named |= {a.name for a in node.names}
+        modules[name] = {m for m in named if module_file(m) and m != name
+                         and not name.startswith(f"{m}.")}
+    cycles = []
+
+    def visit(name: str, trail: list[str]) -> None:
+        """Depth first from `name`, recording each way back into the trail."""
+        for imported in sorted(modules.get(name, ())):
+            if imported in trail:
+                cycles.append(trail[trail.index(imported):] + [imported])
+            elif imported not in done:
+                visit(imported, [*trail, imported])
+        done.add(name)
+
+    done: set[str] = set()
+    for name in sorted(modules):
+        if name not in done:
+            visit(name, [name])
+    assert not cycles, cycles[:5]

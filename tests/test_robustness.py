@@ -12,7 +12,8 @@ import pytest
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import compose_robustness
 from pipeline.plants import apply_plant, draw_plants
-from pipeline.robustness import CEM, LARGE, learner_configs, main
+from pipeline.robustness import main
+from pipeline.study import CEM, LARGE, learner_configs
 from stages.errors import InputError
 
 

@@ -14,11 +14,12 @@ import pytest
 from pipeline import io
 from pipeline.config import StudyMode, compose, compose_robustness
 from pipeline.plants import apply_plant
-from pipeline.robustness import CEM, main
+from pipeline.robustness import main
 from pipeline.seeds import TRIAL_SEED, rng_for
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
 from pipeline.settings.execute import execution as execution_settings
 from pipeline.steps import layout
+from pipeline.study import CEM
 from stages.errors import InputError
 from stages.evaluate.evaluation import balanced_at_end
 from stages.execute.trial import execute, frame_kicks, kick_schedule

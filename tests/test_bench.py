@@ -7,7 +7,10 @@ import sys
 
 import pytest
 
-from pipeline import bench
+from pipeline.bench.cli import MISSING_CASADI, main
+from pipeline.bench.imports import entry_points
+from pipeline.bench.table import README_BEGIN, README_END, update_readme
+from pipeline.project import PROJECT_ROOT
 
 KEYS = ("plan_parametric_one_pump_ms", "ipopt_parametric_one_pump_ms", "plan_vs_ipopt_time_ratio",
         "plan_vs_ipopt_cost_ratio", "plan_nonparametric_one_pump_ms", "executor_vs_mj_step_ratio",
@@ -23,17 +26,18 @@ def test_without_casadi_the_bench_says_how_to_install_it(monkeypatch, capsys, tm
     """One line naming the extra, exit status 2, nothing written."""
     monkeypatch.setitem(sys.modules, "casadi", None)  # makes `import casadi` fail
     output = tmp_path / "bench.json"
-    assert bench.main(["--output", str(output)]) == 2
-    assert capsys.readouterr().err.strip() == bench.MISSING_CASADI
+    assert main(["--output", str(output)]) == 2
+    assert capsys.readouterr().err.strip() == MISSING_CASADI
     assert not output.exists()
 
 
 @pytest.mark.slow
 def test_the_quick_bench_writes_every_key(tmp_path):
-    """--quick runs every measurement once (smaller growth runs, a sweep of 1-trial jobs)."""
+    """--quick runs every measurement but the sweep and DVC (fewer repeats, smaller growth
+    runs)."""
     pytest.importorskip("casadi")
     output = tmp_path / "bench.json"
-    assert bench.main(["--quick", "--output", str(output)]) == 0
+    assert main(["--quick", "--output", str(output)]) == 0
     results = json.loads(output.read_text())
     missing = [key for key in KEYS if not isinstance(results.get(key), int | float)]
     assert not missing
@@ -53,26 +57,26 @@ ALLOWED = {"demonstrate": {"cv2"}, "fit": {"control", "matplotlib"}, "execute": 
            "run": {"hydra", "cv2"}}
 
 
-@pytest.mark.parametrize("name", bench.entry_points())
+@pytest.mark.parametrize("name", entry_points())
 def test_a_stage_entry_point_imports_only_the_libraries_its_stage_uses(name):
     """Each DVC stage's process (and the app's) loads the heavy libraries its own work uses
     and no other: a step importing another step's libraries would pay seconds for nothing."""
     import subprocess
 
-    code = (bench.entry_points()[name] + "; import sys; "
+    code = (entry_points()[name] + "; import sys; "
             "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))")
     loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                            check=True, cwd=bench.PROJECT_ROOT).stdout.split()
+                            check=True, cwd=PROJECT_ROOT).stdout.split()
     assert set(loaded) & HEAVY == ALLOWED.get(name, set())
 
 
 def test_the_readme_table_is_written_between_its_markers(tmp_path):
     """`--readme` replaces what stands between the markers and nothing else; the README has
     them once each."""
-    text = (bench.PROJECT_ROOT / "README.md").read_text()
-    assert text.count(bench.README_BEGIN) == text.count(bench.README_END) == 1
+    text = (PROJECT_ROOT / "README.md").read_text()
+    assert text.count(README_BEGIN) == text.count(README_END) == 1
     readme = tmp_path / "README.md"
-    readme.write_text(f"top\n{bench.README_BEGIN}\nold\n{bench.README_END}\nbottom\n")
-    bench.update_readme(readme, "new table")
-    assert readme.read_text() == (f"top\n{bench.README_BEGIN}\nnew table\n{bench.README_END}\n"
+    readme.write_text(f"top\n{README_BEGIN}\nold\n{README_END}\nbottom\n")
+    update_readme(readme, "new table")
+    assert readme.read_text() == (f"top\n{README_BEGIN}\nnew table\n{README_END}\n"
                                   "bottom\n")

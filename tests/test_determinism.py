@@ -21,7 +21,7 @@ from pathlib import Path
 import pytest
 from runs import Run, numbers, processes, read_summary, sweep_summaries
 
-from pipeline.bench import copy_project
+from pipeline.bench.dvc import copy_project
 from pipeline.config import compose
 from pipeline.dvc_params import write_params
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.bench import copy_project
+from pipeline.bench.dvc import copy_project
 from pipeline.dvcfile import PLOTS, report_stage
 from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
 

@@ -90,7 +90,11 @@ stages:
     - pipeline/__init__.py
     - pipeline/atomic.py
     - pipeline/colors.py
-    - pipeline/config.py
+    - pipeline/config/__init__.py
+    - pipeline/config/experiment.py
+    - pipeline/config/loading.py
+    - pipeline/config/relations.py
+    - pipeline/config/robustness.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -162,7 +166,11 @@ stages:
     - pipeline/__init__.py
     - pipeline/atomic.py
     - pipeline/colors.py
-    - pipeline/config.py
+    - pipeline/config/__init__.py
+    - pipeline/config/experiment.py
+    - pipeline/config/loading.py
+    - pipeline/config/relations.py
+    - pipeline/config/robustness.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -227,7 +235,11 @@ stages:
       - pipeline/__init__.py
       - pipeline/atomic.py
       - pipeline/colors.py
-      - pipeline/config.py
+      - pipeline/config/__init__.py
+      - pipeline/config/experiment.py
+      - pipeline/config/loading.py
+      - pipeline/config/relations.py
+      - pipeline/config/robustness.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
       - pipeline/io.py
@@ -301,7 +313,11 @@ stages:
       - pipeline/__init__.py
       - pipeline/atomic.py
       - pipeline/colors.py
-      - pipeline/config.py
+      - pipeline/config/__init__.py
+      - pipeline/config/experiment.py
+      - pipeline/config/loading.py
+      - pipeline/config/relations.py
+      - pipeline/config/robustness.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
       - pipeline/io.py
@@ -375,7 +391,11 @@ stages:
       - pipeline/__init__.py
       - pipeline/atomic.py
       - pipeline/colors.py
-      - pipeline/config.py
+      - pipeline/config/__init__.py
+      - pipeline/config/experiment.py
+      - pipeline/config/loading.py
+      - pipeline/config/relations.py
+      - pipeline/config/robustness.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
       - pipeline/io.py
@@ -433,7 +453,11 @@ stages:
       - pipeline/__init__.py
       - pipeline/atomic.py
       - pipeline/colors.py
-      - pipeline/config.py
+      - pipeline/config/__init__.py
+      - pipeline/config/experiment.py
+      - pipeline/config/loading.py
+      - pipeline/config/relations.py
+      - pipeline/config/robustness.py
       - pipeline/dvc_stages.py
       - pipeline/errors.py
       - pipeline/io.py

@@ -118,6 +118,7 @@ stages:
     - stages/bounds.py
     - stages/errors.py
     - stages/execute/__init__.py
+    - stages/execute/mjcf.py
     - stages/execute/world.py
     - stages/fit/__init__.py
     - stages/fit/rows.py
@@ -187,6 +188,7 @@ stages:
     - stages/bounds.py
     - stages/errors.py
     - stages/execute/__init__.py
+    - stages/execute/mjcf.py
     - stages/execute/world.py
     - stages/fit/__init__.py
     - stages/fit/rows.py
@@ -256,6 +258,7 @@ stages:
       - stages/bounds.py
       - stages/errors.py
       - stages/execute/__init__.py
+      - stages/execute/mjcf.py
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
@@ -335,6 +338,7 @@ stages:
       - stages/bounds.py
       - stages/errors.py
       - stages/execute/__init__.py
+      - stages/execute/mjcf.py
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/bandwidths.py
@@ -415,6 +419,7 @@ stages:
       - stages/execute/__init__.py
       - stages/execute/envelope.py
       - stages/execute/estimator.py
+      - stages/execute/mjcf.py
       - stages/execute/servos.py
       - stages/execute/settings.py
       - stages/execute/trial.py
@@ -485,6 +490,7 @@ stages:
       - stages/evaluate/search.py
       - stages/evaluate/stall.py
       - stages/execute/__init__.py
+      - stages/execute/mjcf.py
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/bandwidths.py

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from pipeline.config import compose
-from stages.execute.world import ACTUATOR, build_world
+from stages.execute.mjcf import ACTUATOR
+from stages.execute.world import build_world
 
 
 def _hinge_drag(robot: str, speed: float) -> float:

@@ -11,9 +11,10 @@ import pytest
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
 from stages.errors import InputError
+from stages.execute.mjcf import robot_mjcf
 from stages.execute.settings import ExecutionSettings
 from stages.execute.trial import execute
-from stages.execute.world import build_world, robot_mjcf
+from stages.execute.world import build_world
 from stages.vocabulary import FRAME_DT
 
 MODELS = PROJECT_ROOT / "conf" / "robot" / "models"

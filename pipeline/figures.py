@@ -73,6 +73,7 @@ def _job_name(job: Path, summary: dict) -> str:
 
 def _new_figure(size: tuple[float, float]):
     """A two-panel figure (hand position on top, angle below) sharing the time axis."""
+    # matplotlib (0.35 s) loads where a figure is drawn: not in a job skipped as finished.
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -98,7 +99,7 @@ def _angle_levels(theta_min: float, theta_max: float) -> list[tuple[float, str]]
 def _reference_lines(ax_x, ax_theta, workspace: float | None, theta_range: tuple[float, float]
                      ) -> None:
     """Horizontal guides: upright and hanging angles (unwrapped), the workspace limits."""
-    from matplotlib.transforms import blended_transform_factory
+    from matplotlib.transforms import blended_transform_factory  # as `_new_figure`'s
 
     text = blended_transform_factory(ax_theta.transAxes, ax_theta.transData)
     for level, label in _angle_levels(*theta_range):

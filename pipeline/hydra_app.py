@@ -9,6 +9,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pipeline.config import TrackingConfig, validate
 from pipeline.errors import exit_on_input_error
+from pipeline.tracking.store import ensure_store
 from pipeline.tracking.worker import tracking_uri
 
 
@@ -31,8 +32,6 @@ class CreateTrackingStore(Callback):
             raw = OmegaConf.to_container(config, resolve=False)
             tracking = validate(raw.get("tracking") or {}, TrackingConfig, "tracking")
             if tracking.enabled:
-                from pipeline.tracking import ensure_store  # MLflow: seconds, only if tracked
-
                 uri, artifacts = tracking_uri(tracking)
                 ensure_store(uri, tracking.experiment, artifacts)
 

@@ -28,6 +28,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from PIL import Image  # Pillow comes with matplotlib
+
 SIZE = (1600, 1000)
 GRACE_S = 5.0  # how long a process group may take to end on SIGTERM before SIGKILL
 POLL_S = 3.0  # between the shots that tell whether a page has settled
@@ -258,8 +260,6 @@ def mlflow_runs_view(url: str, path: Path, wait_s: float = 8.0) -> Path:
 
 def shrink(path: Path, colors: int = 256) -> Path:
     """Rewrite the PNG `path` with a palette of `colors` (a UI shot keeps its look, ~1/3 size)."""
-    from PIL import Image  # Pillow comes with matplotlib; only shrinking needs it
-
     with Image.open(path) as image:
         small = image.convert("RGB").quantize(colors=colors, method=Image.Quantize.MEDIANCUT)
     small.save(path, optimize=True)

@@ -51,9 +51,10 @@ def test_the_quick_bench_writes_every_key(tmp_path):
 # The libraries a stage process may load before its work, beyond numpy, scipy, OmegaConf and
 # MuJoCo: fit's python-control for the LQR (it brings matplotlib itself), execute's filterpy
 # for the estimator, demonstrate's OpenCV to check a video; MLflow and Rerun are loaded by the
-# report's work, scikit-learn by the nonparametric model's.
+# report's work (matplotlib its figures), scikit-learn by the nonparametric model's.
 HEAVY = {"sklearn", "control", "matplotlib", "filterpy", "mlflow", "rerun", "hydra", "cv2"}
 ALLOWED = {"demonstrate": {"cv2"}, "fit": {"control", "matplotlib"}, "execute": {"filterpy"},
+           "report": {"matplotlib"},  # it draws the report's figures
            "run": {"hydra", "cv2"}}
 
 

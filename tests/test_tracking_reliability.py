@@ -132,7 +132,7 @@ class _NotMlflow(http.server.BaseHTTPRequestHandler):
 
 def test_a_server_that_is_not_mlflow_is_refused_with_one_line():
     """Something answers on the port, but not MLflow's /health: refused, naming what it said."""
-    from pipeline.tracking import check_server
+    from pipeline.tracking.store import check_server
 
     httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), _NotMlflow)
     thread = threading.Thread(target=httpd.serve_forever, daemon=True)

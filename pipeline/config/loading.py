@@ -108,6 +108,7 @@ def compose_raw(name: str, overrides: list[str] | None = None) -> Any:
 def group_options(group: str) -> list[str]:
     """The options of config group `group` (e.g. `hydra/launcher`) in conf/ and Hydra's plugins;
     [] for a group that does not exist."""
+    # As in `compose_raw`: a DVC stage process never loads Hydra.
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 

@@ -5,6 +5,9 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
 from pipeline import atomic
 from pipeline.report.configurations import Configuration, matching
 from pipeline.report.markdown import trials_text
@@ -27,11 +30,6 @@ FIGURES = (
 
 def success_figure(configurations: list[Configuration], path: Path) -> None:
     """Trials to success per configuration, one dot per seed (failures to the right)."""
-    # matplotlib takes a second to import, and `pipeline.report` is also imported only for
-    # its tables (pipeline.robustness).
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
     height = 1.2 + 0.42 * len(configurations)
     label_inches = 0.065 * max(len(c.label) for c in configurations)  # at 8 pt
     fig = Figure(figsize=(5.0 + label_inches, height), layout="constrained")

@@ -9,7 +9,8 @@ from pathlib import Path
 from pipeline import io
 from pipeline.project import PROJECT_ROOT
 from pipeline.steps import layout
-from pipeline.tracking import default_store, flatten, sqlite_path
+from pipeline.tracking.params import flatten
+from pipeline.tracking.store import default_store, sqlite_path
 from stages.errors import InputError
 
 
@@ -61,7 +62,7 @@ def jobs_from_folder(folder: Path) -> list[Job]:
 
 def jobs_from_mlflow(experiment: str, uri: str, download_to: Path) -> list[Job]:
     """Every FINISHED parent run of an MLflow experiment, its artifacts downloaded."""
-    # mlflow takes seconds to import, and a report of job folders never needs it.
+    # MLflow takes 1.4 s to import, and a report of job folders never needs it.
     from mlflow import MlflowClient
     from mlflow.artifacts import download_artifacts
 

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
 
 from pipeline import atomic, io
 from pipeline.config import job_name
@@ -26,8 +28,6 @@ from stages.vocabulary import FRAME_DT, THETA, X
 
 TIMELINE = "sim_time"
 
-# rerun is imported inside the functions: it is slow to import, and `pipeline.tracking` loads
-# this module for every job with tracking on, also with tracking.rerun=false.
 
 
 @dataclass(frozen=True)
@@ -88,7 +88,6 @@ def _geometry(config: dict) -> _Geometry:
 
 def _series(rec, path: str, t: np.ndarray, values: np.ndarray, name: str) -> None:
     """Send one scalar time series in bulk, with its static line style."""
-    import rerun as rr
 
     rec.log(path, rr.SeriesLines(colors=[SERIES_COLORS[name]], names=[name],
                                  widths=[2.0 if name == "actual" else 1.2]), static=True)
@@ -99,7 +98,6 @@ def _series(rec, path: str, t: np.ndarray, values: np.ndarray, name: str) -> Non
 def _reference(rec, path: str, span: tuple[float, float], levels: list[float],
                name: str) -> None:
     """Grey horizontal lines at `levels` over the time `span`, all named `name`."""
-    import rerun as rr
 
     n = len(levels)
     rec.log(path, rr.SeriesLines(colors=[REFERENCE_COLOR] * n, names=[name] * n,
@@ -118,7 +116,6 @@ def theta_levels(lo: float, hi: float) -> dict[str, list[float]]:
 
 def _log_trial(rec, trial: _Trial, demo, geometry: _Geometry) -> None:
     """Log a trial under trial_K/: the robot in 3D and theta, x series on sim_time."""
-    import rerun as rr
 
     record, plan = trial.record, trial.plan
     root = f"trial_{trial.entry['trial']}"
@@ -167,7 +164,6 @@ def _log_trial(rec, trial: _Trial, demo, geometry: _Geometry) -> None:
 
 def _trial_view(trial: _Trial):
     """The blueprint of one trial: 3D robot beside theta and x plots, legends right of the data."""
-    import rerun.blueprint as rrb
 
     root = f"trial_{trial.entry['trial']}"
     title = trial_title(trial.entry)
@@ -192,7 +188,6 @@ def _trial_view(trial: _Trial):
 def _save_recording(path: Path, application: str, name: str, properties: dict[str, str],
                     blueprint, log) -> None:
     """Write one .rrd atomically under a fresh recording id, `properties` as its properties."""
-    import rerun as rr
 
     with atomic.atomic_output(Path(path)) as tmp:
         # a fresh id per file: the viewer merges files of one id into one recording
@@ -207,7 +202,6 @@ def _save_recording(path: Path, application: str, name: str, properties: dict[st
 
 def write_recordings(job: Path, trials: list[int], application: str = "swingup") -> Path:
     """Write job/swingup.rrd with every trial and trials/K/trial.rrd; return the job's file."""
-    import rerun.blueprint as rrb
 
     job = Path(job)
     summary_path = job / layout.SUMMARY

@@ -16,6 +16,10 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+from mlflow import MlflowClient
+from mlflow.entities import Metric, Param
+from mlflow.tracking.context.registry import resolve_tags  # user and source, as start_run
+
 from pipeline import io
 from pipeline.config import job_name
 from pipeline.errors import signals_deferred
@@ -33,8 +37,6 @@ NOTE = "mlflow.note.content"  # the run's description in the MLflow UI (Markdown
 TRIAL_FILES = (layout.trial_figure, layout.record, layout.plan, layout.evaluation, layout.model,
                layout.trial_recording)
 
-# mlflow is imported inside the functions: it takes seconds to import, and `pipeline.tracking`
-# loads this module also where nothing is logged (a report of job folders, a DVC stage).
 
 
 def _store_call(call: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
@@ -52,8 +54,6 @@ def _log_batch(client, run_id: str, params: dict[str, str] | None = None,
                metrics: list[tuple[str, float, int]] | None = None) -> None:
     """Log params and (key, value, step) metrics in one log_batch call (MLflow splits it where
     its limits ask), with SIGINT/SIGTERM held back (see `_store_call`)."""
-    from mlflow.entities import Metric, Param
-
     stamp = int(time.time() * 1000)
     _store_call(client.log_batch, run_id,
                 params=[Param(k, v) for k, v in (params or {}).items()],
@@ -78,8 +78,6 @@ def _run(client, experiment_id: str, name: str, tags: dict[str, str],
     it is ended, so a run never escapes both and no signal lands inside those store calls (see
     `_store_call`).
     """
-    from mlflow.tracking.context.registry import resolve_tags  # user and source, as start_run
-
     start_ms, end_ms = (None if t is None else int(1000 * t) for t in times)
     run = _store_call(client.create_run, experiment_id, start_time=start_ms,
                       tags=resolve_tags(tags), run_name=name)
@@ -146,8 +144,6 @@ def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | Non
 
     `job` holds the files to log; `job_dir` (default `job`) is where they end up, as a tag.
     """
-    from mlflow import MlflowClient
-
     job = Path(job)
     # Otherwise MLflow prints each run's URL to stdout.
     os.environ.setdefault("MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT", "true")

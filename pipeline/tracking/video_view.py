@@ -12,10 +12,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import cv2
 import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
 
 from pipeline import io
 from pipeline.steps import layout
+from stages.ingest.video import video_frames
 
 ROOT = "demonstration"
 MP4_SUFFIXES = {".mp4", ".m4v"}  # what Rerun's AssetVideo decodes; others are sent as images
@@ -34,9 +38,6 @@ def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
 
 def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -> None:
     """The video, its marker overlay and a note of what tracking found, under `demonstration/`."""
-    import cv2
-    import rerun as rr
-
     path, scale = Path(record["path"]), float(record.get("time_scale", 1.0))
     rec.log(f"{ROOT}/note", rr.TextDocument(
         f"{path}: {record['frames']} frames at {record['fps']:g} fps from "
@@ -54,9 +55,6 @@ def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -
             timeline, duration=(stamps / 1e9 - record["start_s"]) * scale)],
             columns=rr.VideoFrameReference.columns_nanos(stamps))
     elif path.is_file():
-        # decoded here only: an MP4 (the usual case) never loads the tracking's code
-        from stages.ingest.video import video_frames
-
         fps = float(record["fps"])
         every = max(1, int(round(fps / IMAGE_FPS)))
         _, width, _, frames = video_frames(path, record["start_s"], record["start_s"] + t[-1])
@@ -88,8 +86,6 @@ def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -
 
 def video_view():
     """The blueprint tab of the demonstration's video beside its θ and x."""
-    import rerun.blueprint as rrb
-
     return rrb.Horizontal(
         rrb.Spatial2DView(origin=ROOT, name="demonstration (video)"),
         rrb.Vertical(rrb.TimeSeriesView(origin=f"{ROOT}/theta", name="theta (rad)"),

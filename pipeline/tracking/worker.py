@@ -26,10 +26,18 @@ import traceback
 from pathlib import Path
 from typing import IO, Any
 
+from pipeline import io
 from pipeline.config import Config, TrackingConfig
 from pipeline.errors import Interrupted, interruptible, signals_deferred
 from pipeline.project import PROJECT_ROOT, code_digest
 from pipeline.steps import layout
+from pipeline.tracking.store import (
+    check_server,
+    default_store,
+    ensure_store,
+    finished_run,
+    run_location,
+)
 from stages.errors import InputError
 
 READY, SKIP, ERROR, CRASH, DONE = "ready", "skip", "error", "crash", "done"
@@ -46,8 +54,6 @@ class Skipped(Exception):
 
 def tracking_uri(tracking: TrackingConfig) -> tuple[str, str | None]:
     """The MLflow tracking URI and artifact root for these tracking settings."""
-    from pipeline.tracking.store import default_store
-
     if tracking.uri:
         return tracking.uri, None
     return default_store(PROJECT_ROOT)
@@ -58,8 +64,6 @@ def store_verdict(tracking: TrackingConfig, digest: str, name: str) -> str | Non
 
     Imports MLflow (seconds): called by the worker, and by a job's report without one (DVC).
     """
-    from pipeline.tracking.store import ensure_store, finished_run, run_location
-
     uri, artifacts = tracking_uri(tracking)
     with signals_deferred():  # a store is created whole or not at all, whenever a job stops
         ensure_store(uri, tracking.experiment, artifacts)
@@ -75,10 +79,9 @@ def store_verdict(tracking: TrackingConfig, digest: str, name: str) -> str | Non
 def log_finished_job(tracking: TrackingConfig, job: Path, ran: list[int],
                      job_dir: Path | None) -> None:
     """Rerun recordings and MLflow runs of a finished job in `job` (ending up at `job_dir`)."""
-    from pipeline import io
+    # Loaded where the job is logged, not in the job's process: MLflow and Rerun, 1.8 s.
     from pipeline.tracking.recording import write_recordings
     from pipeline.tracking.runs import log_job
-    from pipeline.tracking.store import check_server
 
     uri, _ = tracking_uri(tracking)
     check_server(uri)  # again: the server may have gone while the trials ran
@@ -220,7 +223,7 @@ def serve(pipe: IO[str]) -> int:
     _reply(pipe, {"status": SKIP, "line": skip} if skip else {"status": READY})
     if skip:
         return 0
-    # While the job still works: what the logging imports (Rerun, most of a second).
+    # While the job still works: what the logging imports (Rerun, 0.4 s).
     import rerun  # noqa: F401
 
     line = sys.stdin.readline()

@@ -35,7 +35,7 @@ class TrialSmoothing:
         """The trial's states at frame times, estimated offline from its vision measurements."""
         t, (theta, x) = record.measured_t, record.measured.T
         if self.smoother == "white_jerk":
-            # Imported here: filterpy is slow to import, and of the stages that read trial
+            # Imported here: filterpy takes 1.4 s to import, and of the stages that read trial
             # rows only the trial's smooths them.
             from stages.ingest.rts_smoothing import smooth_white_jerk
 

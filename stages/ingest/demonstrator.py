@@ -44,7 +44,7 @@ def point_mass_dynamics(state: np.ndarray, accel: float, length: float) -> np.nd
 
 def human_balance_gain(length: float) -> np.ndarray:
     """The human's balancing feedback: continuous LQR on the linearised upright pendulum."""
-    import control  # here: it takes seconds to import, and only the balancing data need it
+    import control  # here (1.2 s): only the synthetic balancing data need it, once cached
 
     a = np.array(
         [[0, 1, 0, 0], [GRAVITY / length, 0, 0, 0], [0, 0, 0, 1], [0, 0, 0, 0]], dtype=float
@@ -57,7 +57,7 @@ def human_balance_gain(length: float) -> np.ndarray:
 def solve_ivp(*args, **kwargs):
     """scipy's `solve_ivp`, imported on first use: most jobs take the demonstrator's motions
     from a cache (`pipeline.motion_cache`) and never integrate, and scipy.integrate takes
-    half a second to import."""
+    0.35 s to import."""
     from scipy.integrate import solve_ivp as integrate
 
     return integrate(*args, **kwargs)

@@ -13,7 +13,7 @@ def hand_motion(servo: list[float], commands: np.ndarray) -> np.ndarray:
     model.hand_from = encoders the model is fitted on the hand's own accelerations and the
     plan drives them through the servo identified on the trials (`stages.fit.fit_servo`).
     """
-    # Imported here: scipy.signal is slow to import and most plans have no servo model.
+    # Imported here: scipy.signal takes 0.8 s to import, and most plans have no servo model.
     from scipy.signal import lfilter
 
     p1, p2, b0, b1 = servo

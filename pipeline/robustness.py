@@ -33,11 +33,12 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     study = compose_robustness(args.overrides)
     configs = learner_configs(study)  # every learner configuration checked before anything runs
-    if study.mode == StudyMode.sensitivity:
-        run_benchmark(study, configs, args.out or PROJECT_ROOT / "outputs" / "sensitivity")
-        return
-    args.out = args.out or PROJECT_ROOT / "outputs" / "robustness"
+    # SIGINT/SIGTERM stop either mode with one line, their staged outputs removed.
     with interruptible():
+        if study.mode == StudyMode.sensitivity:
+            run_benchmark(study, configs, args.out or PROJECT_ROOT / "outputs" / "sensitivity")
+            return
+        args.out = args.out or PROJECT_ROOT / "outputs" / "robustness"
         results = run_study(study, configs)
         write_outputs(results, args.out)
     for name, s in summaries(results).items():

@@ -1,11 +1,7 @@
 """The stages as steps on a job directory: read inputs, call the stage, write outputs.
 
-One module per step, so a DVC stage imports (and depends on) its own step's code only;
-`sequence` defines the order of the steps once, for the in-process trial loop and dvc.yaml.
-Layout of a job directory:
-
-    demo/demonstration.csv, demo/balancing.csv   the recorded demonstrations (synthetic ones)
-    ingest/demonstration.npz, ingest/balancing.npz
-    trials/0/learner.json, trials/0/database.npz  the state before trial 1
-    trials/K/model.json, plan.npz, record.npz, evaluation.json, learner.json, database.npz
+One module per step (`demonstrate`, `ingest`, `fit`, `plan`, `execute`, `evaluate`), imported
+by the in-process loop (`loop`) and, one at a time, by DVC's stage of that step; `sequence`
+declares the steps once, in their order, with what each reads and writes; `layout` spells the
+job directory's paths, `skip` a trial that does not run, `summary` summary.json.
 """

@@ -34,12 +34,12 @@ TIMELINE = "sim_time"
 class _Geometry:
     """What the 3D animation needs of the robot."""
 
-    rod_length_m: float = 0.31
-    tip_radius_m: float = 0.02
-    workspace_m: float = 0.5
+    rod_length_m: float
+    tip_radius_m: float
+    workspace_m: float
     # False for a model's own workspace (robot.path), which the summary does not state: the rail
-    # is drawn at the default length and no limit lines are drawn
-    workspace_known: bool = True
+    # is drawn over the hand's travel and no limit lines are drawn
+    workspace_known: bool
 
 
 SERIES_COLORS = {"demo": (0, 0, 0), "target": (44, 160, 44), "planned": (255, 127, 14),
@@ -72,17 +72,15 @@ def _load_trial(job: Path, entry: dict, demo) -> _Trial:
     return _Trial(entry, record, plan, float(max(record.t[-1], demo.t[-1], longest * FRAME_DT)))
 
 
-def _geometry(config: dict) -> _Geometry:
-    """Pendulum and workspace dimensions from the summary's config (defaults if absent)."""
-    robot = config.get("robot", {})
-    pendulum, hand = robot.get("pendulum", {}), robot.get("hand", {})
-    default = _Geometry()
+def _geometry(robot: dict, trials: list[_Trial]) -> _Geometry:
+    """Pendulum and workspace dimensions from the summary's robot config; a model's own
+    workspace (null: robot.path) is drawn as far as the hand went in the trials."""
+    pendulum, workspace = robot["pendulum"], robot["hand"]["workspace_m"]
+    travel = max((float(np.abs(t.record.true_states[:, X]).max()) for t in trials), default=0.0)
     return _Geometry(
-        rod_length_m=float(pendulum.get("rod_length_m", default.rod_length_m)),
-        tip_radius_m=float(pendulum.get("tip_radius_m", default.tip_radius_m)),
-        # null for a model's own workspace (robot.path): drawn at the default's
-        workspace_m=float(hand.get("workspace_m") or default.workspace_m),
-        workspace_known=hand.get("workspace_m") is not None,
+        rod_length_m=float(pendulum["rod_length_m"]), tip_radius_m=float(pendulum["tip_radius_m"]),
+        workspace_m=travel if workspace is None else float(workspace),
+        workspace_known=workspace is not None,
     )
 
 
@@ -201,22 +199,21 @@ def _save_recording(path: Path, application: str, name: str, properties: dict[st
 
 
 def write_recordings(job: Path, trials: list[int], application: str = "swingup") -> Path:
-    """Write job/swingup.rrd with every trial and trials/K/trial.rrd; return the job's file."""
-
+    """Write job/swingup.rrd with every trial and trials/K/trial.rrd; return the job's file
+    (from the job's files and its summary.json)."""
     job = Path(job)
-    summary_path = job / layout.SUMMARY
-    summary = io.read_json(summary_path) if summary_path.exists() else {}
-    config = summary.get("config", {})
-    name = job_name(config) if config else job.name
+    summary = io.read_json(job / layout.SUMMARY)
+    config = summary["config"]
+    name = job_name(config)
     properties = {"job": name, **{key: summary[key] for key in ("config_digest", "code_digest")
                                   if summary.get(key)}}
-    geometry = _geometry(config)
     demo = io.load_demonstration(job / layout.DEMONSTRATION)
     ran = trials_that_ran(job, trials)
     # a trial missing from the summary is titled by its number alone
     entries = {k: {"trial": k} for k in ran} | {
         e["trial"]: e for e in summary.get("trials", []) if e.get("trial") in ran}
     loaded = [_load_trial(job, entries[k], demo) for k in ran]
+    geometry = _geometry(config["robot"], loaded)
 
     for trial in loaded:
         k = trial.entry["trial"]

@@ -30,12 +30,12 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from pipeline import atomic, io
+from pipeline import atomic
 from pipeline.config import Config, RobustnessConfig
 from pipeline.machine import run_line
 from pipeline.plants import Plant, apply_plant, draw_plants
 from pipeline.report.markdown import table as markdown_table
-from pipeline.study import CEM, LARGE, Task, baseline_budget, run_header, run_tasks
+from pipeline.study import CEM, LARGE, Task, baseline_budget, run_header, run_tasks, write_study
 
 
 def tasks(study: RobustnessConfig, configs: dict[str, Config], plants: list[Plant]) -> list[Task]:
@@ -221,8 +221,6 @@ def markdown(results: dict) -> str:
 
 
 def write_outputs(results: dict, out: Path) -> None:
-    """robustness.json, robustness.md and robustness.png in `out`, replacing it whole."""
-    with atomic.replaced_folder(out) as staging:
-        io.write_json(staging / "robustness.json", {**results, "summary": summaries(results)})
-        figure(results, staging / "robustness.png")
-        atomic.write_text(staging / "robustness.md", markdown(results))
+    """robustness.json (with the summaries), robustness.md and robustness.png in `out`."""
+    write_study(out, "robustness", {**results, "summary": summaries(results)}, figure,
+                markdown(results))

@@ -22,12 +22,12 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from pipeline import atomic, io
+from pipeline import atomic
 from pipeline.config import Config, RobustnessConfig
 from pipeline.machine import run_line
 from pipeline.plants import Plant
 from pipeline.report import table as markdown_table
-from pipeline.study import CEM, Task, baseline_budget, run_header, run_tasks
+from pipeline.study import CEM, Task, baseline_budget, run_header, run_tasks, write_study
 
 # Issue 11's target for the default learner's score.
 TARGET_SCORE = 0.9
@@ -197,8 +197,5 @@ def markdown(results: dict) -> str:
 
 
 def write_outputs(results: dict, out: Path) -> None:
-    """sensitivity.json, sensitivity.md and sensitivity.png in `out`, replacing it whole."""
-    with atomic.replaced_folder(out) as staging:
-        io.write_json(staging / "sensitivity.json", results)
-        figure(results, staging / "sensitivity.png")
-        atomic.write_text(staging / "sensitivity.md", markdown(results))
+    """sensitivity.json, sensitivity.md and sensitivity.png in `out`."""
+    write_study(out, "sensitivity", results, figure, markdown(results))

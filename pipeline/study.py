@@ -8,13 +8,14 @@ import dataclasses
 import os
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
 from joblib import Parallel, delayed
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.cem import CemSettings, cem_search
 from pipeline.config import Config, RobustnessConfig, compose
 from pipeline.machine import machine
@@ -115,6 +116,16 @@ def run_tasks(todo: list[Task], n_jobs: int, description: str) -> tuple[list[dic
         delayed(run_task)(t) for t in todo)
     results = list(progress(pending, description, total=len(todo)))
     return results, time.perf_counter() - begin
+
+
+def write_study(out: Path, name: str, results: dict, figure: Callable[[dict, Path], None],
+                text: str) -> None:
+    """A study's NAME.json (`results`), NAME.png (`figure` of them) and NAME.md (`text`) in
+    `out`, built in a staging folder and replacing `out` whole."""
+    with atomic.replaced_folder(out) as staging:
+        io.write_json(staging / f"{name}.json", results)
+        figure(results, staging / f"{name}.png")
+        atomic.write_text(staging / f"{name}.md", text)
 
 
 def run_header(study: RobustnessConfig, wall_s: float) -> dict:

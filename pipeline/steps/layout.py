@@ -17,6 +17,8 @@ a DVC stage that skips a trial reads and writes through it and loads nothing els
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 Trial = int | str  # a trial's number, or a placeholder for it
 
 DEMO = "demo"
@@ -44,44 +46,19 @@ def trial(k: Trial) -> str:
     return f"trials/{k}"
 
 
-def model(k: Trial) -> str:
-    """Trial k's fit: task model, balance policy, the estimator's pendulum length."""
-    return f"{trial(k)}/model.json"
+def _in_trial(name: str) -> Callable[[Trial], str]:
+    """The path of file `name` of a trial's folder, as a function of the trial."""
+    return lambda k: f"{trial(k)}/{name}"
 
 
-def plan(k: Trial) -> str:
-    """Trial k's plan and its target."""
-    return f"{trial(k)}/plan.npz"
-
-
-def record(k: Trial) -> str:
-    """Trial k's record on the robot."""
-    return f"{trial(k)}/record.npz"
-
-
-def evaluation(k: Trial) -> str:
-    """Trial k's verdict."""
-    return f"{trial(k)}/evaluation.json"
-
-
-def learner(k: Trial) -> str:
-    """The learner state after trial k."""
-    return f"{trial(k)}/learner.json"
-
-
-def database(k: Trial) -> str:
-    """The training rows of trials 1..k."""
-    return f"{trial(k)}/database.npz"
-
-
-def trial_figure(k: Trial) -> str:
-    """Trial k's figure."""
-    return f"{trial(k)}/trial.png"
-
-
-def trial_recording(k: Trial) -> str:
-    """Trial k's Rerun recording."""
-    return f"{trial(k)}/trial.rrd"
+model = _in_trial("model.json")  # trial k's fit: task model, balance policy, estimator's length
+plan = _in_trial("plan.npz")  # trial k's plan and its target
+record = _in_trial("record.npz")  # what happened on the robot
+evaluation = _in_trial("evaluation.json")  # the verdict
+learner = _in_trial("learner.json")  # the learner state after trial k
+database = _in_trial("database.npz")  # the training rows of trials 1..k
+trial_figure = _in_trial("trial.png")
+trial_recording = _in_trial("trial.rrd")
 
 
 def plot(name: str) -> str:

@@ -1,4 +1,4 @@
-# Generated from conf/ by `python -m pipeline.dvc_stages params`; do not edit.
+# Generated from conf/ by `python -m pipeline.dvc_params`; do not edit.
 seed: 0
 robot:
   name: default

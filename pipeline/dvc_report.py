@@ -10,6 +10,7 @@ from pipeline.dvc_stages import OUTPUTS, UNROLLED_TRIALS, stage_config
 from pipeline.errors import exit_on_input_error, exit_on_interrupt, interruptible
 from pipeline.finish import report, tracking_worker
 from pipeline.report import job_at, write_report
+from pipeline.steps import layout
 from pipeline.steps.summary import summarize
 from pipeline.tracking.worker import Skipped
 
@@ -26,7 +27,7 @@ def main() -> None:
             report(OUTPUTS, worker=worker)
         except Skipped as skip:  # a second `dvc repro` of a logged config: no new runs
             print(skip.line)
-    write_report([job_at(OUTPUTS)], OUTPUTS / "report", "dvc repro (params.yaml)",
+    write_report([job_at(OUTPUTS)], OUTPUTS / layout.REPORT, "dvc repro (params.yaml)",
                  stamped=False)
 
 

@@ -34,6 +34,8 @@ robot:
     length_m: 0.29
     calibrate_length: true
     calibrate_tolerance: 0.05
+    damping_per_s: 0.0
+    friction_rad_s2: 0.0
     accel_noise: 4.0
     angular_accel_noise: 4.0
     hand_from: encoders

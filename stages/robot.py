@@ -72,11 +72,14 @@ class VisionSettings:
 
 @dataclass
 class EstimatorSettings:
-    """The Kalman filter's idealised pendulum and noise, and the hand signal driving it."""
+    """The Kalman filter's idealised pendulum, its losses and noise, and the hand signal
+    driving it."""
 
     length_m: float | None = field(metadata=POSITIVE)  # null: the model's own I / (m l_c)
     calibrate_length: bool
     calibrate_tolerance: float = field(metadata=FRACTION)
+    damping_per_s: float = field(metadata=NON_NEGATIVE)
+    friction_rad_s2: float = field(metadata=NON_NEGATIVE)
     accel_noise: float = field(metadata=POSITIVE)
     angular_accel_noise: float = field(metadata=POSITIVE)
     hand_from: HandSignal

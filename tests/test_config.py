@@ -83,6 +83,8 @@ def _message(overrides: list[str]) -> str:
     ("model.hand_from=guess", "model.hand_from"),
     ("model.auto_residual_ratio=0.5", "model.auto_residual_ratio"),
     ("robot.estimator.calibrate_tolerance=1.5", "robot.estimator.calibrate_tolerance"),
+    ("robot.estimator.damping_per_s=-0.1", "robot.estimator.damping_per_s"),
+    ("robot.estimator.friction_rad_s2=-0.1", "robot.estimator.friction_rad_s2"),
     ("planner.step_weight=-1", "planner.step_weight"),
     ("robot.servo.force_limit_n=0", "robot.servo.force_limit_n"),
     ("robot.pendulum.air_density_kg_m3=-1", "robot.pendulum.air_density_kg_m3"),

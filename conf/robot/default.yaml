@@ -47,6 +47,12 @@ estimator:
   # workspace limit (docs/robustness.md).
   calibrate_length: true
   calibrate_tolerance: 0.05  # relative to length_m
+  # The filter pendulum's losses: theta_ddot gets -damping_per_s theta_dot - friction_rad_s2
+  # sign(theta_dot). 0 and 0 are the paper's idealised pendulum, which decelerates the robot's
+  # too little: its filter and prediction over the delay read theta_dot high, most near
+  # upright (docs/models.md, "The estimator's bias").
+  damping_per_s: 0.0
+  friction_rad_s2: 0.0
   accel_noise: 4.0  # std of unmodelled hand acceleration [m/s^2]
   angular_accel_noise: 4.0  # std of unmodelled angular acceleration [rad/s^2]
   # The hand motion the filter's model is driven by. encoders: the accelerations the hand

@@ -34,17 +34,18 @@ class HandServo(ABC):
         """
 
     def frame(self, accel: float, seen_after: int,
-              kicks: dict[int, float] | None = None) -> tuple[float, float]:
+              kicks: dict[int, float] | None = None) -> tuple[float, float, float]:
         """Track a constant commanded acceleration over one 60 Hz frame of physics steps.
 
         Returns the true (theta, x) after physics step `seen_after` (1 to substeps) of the
-        frame: what the camera sees then (see `vision_timing`). `kicks` maps a physics step
+        frame, what the camera sees then (see `vision_timing`), and the hand's velocity then,
+        what its encoders report at the camera's exposure. `kicks` maps a physics step
         of the frame (1 to substeps) to a jump of the hinge's velocity (qvel) just before it.
         """
         world = self.world
         model, data = world.model, world.data
         qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
-        slider_q, _, hinge_q, hinge_v, actuator = world.addresses()
+        slider_q, slider_v, hinge_q, hinge_v, actuator = world.addresses()
         sign, upright = world.sign, world.upright
         # The loop keeps the reference and MuJoCo's arrays in locals: it runs every physics step.
         h, limit, step, control = world.timestep, world.workspace, mujoco.mj_step, self.control
@@ -61,7 +62,8 @@ class HandServo(ABC):
                 # The controller's own software limit: the reference never leaves the workspace.
                 position, velocity = min(max(position, -limit), limit), 0.0
             if substep == seen_after:
-                seen = (sign * (float(qpos[hinge_q]) - upright), float(qpos[slider_q]))
+                seen = (sign * (float(qpos[hinge_q]) - upright), float(qpos[slider_q]),
+                        float(qvel[slider_v]))
         self.position, self.velocity = position, velocity
         return seen
 

@@ -58,19 +58,22 @@ def execute(
     n_frames = n_open + int(round(settings.balance_s / FRAME_DT))
     delay_steps = int(round(vision.delay_s / world.timestep))
     commands = CommandHistory(n_frames)
+    # The true (theta, x) each frame's camera image shows (`vision_timing`); before the trial
+    # the robot was at rest where it starts.
+    frames_back, seen_after = vision_timing(delay_steps, world.substeps)
     # What the filter's model is driven by: the hand's own accelerations as its joint sensors
-    # report them (undelayed), or the commands (robot.estimator.hand_from).
-    hand_motion = CommandHistory(n_frames) if estimator_cfg.hand_from == "encoders" else commands
+    # report them (undelayed), over each frame's pieces before and after the camera's exposure,
+    # where the filter's steps start and end; or the commands (robot.estimator.hand_from).
+    hand_motion = (CommandHistory(n_frames, seen_after / world.substeps)
+                   if estimator_cfg.hand_from == "encoders" else commands)
     start = world.state()
     estimator = DelayedVisionEstimator(
         start, pendulum_length(robot, world), delay_steps * world.timestep, vision.angle_noise_rad,
         vision.position_noise_m, estimator_cfg.angular_accel_noise, estimator_cfg.accel_noise,
         hand_motion, predict_forward=vision.predict_forward,
+        damping=estimator_cfg.damping_per_s, friction=estimator_cfg.friction_rad_s2,
     )
     servo = (ModelServo if robot.path else MassServo)(world, robot)
-    # The true (theta, x) each frame's camera image shows (`vision_timing`); before the trial
-    # the robot was at rest where it starts.
-    frames_back, seen_after = vision_timing(delay_steps, world.substeps)
     seen_by_frame = [tuple(start[[0, 2]])] * frames_back
 
     t = np.arange(n_frames + 1) * FRAME_DT
@@ -86,6 +89,9 @@ def execute(
     noise = rng.normal(0.0, [vision.angle_noise_rad, vision.position_noise_m],
                        (n_frames + 1, 2)).tolist()
     delay = delay_steps * world.timestep
+    # A frame's time before and after the camera's exposure (the hand's two accelerations).
+    seen_span = seen_after * world.timestep
+    unseen_span = FRAME_DT - seen_span if seen_after < world.substeps else 0.0
     qpos, qvel = world.data.qpos, world.data.qvel
     slider_q, slider_v, hinge_q, hinge_v, _ = world.addresses()
     sign, upright = world.sign, world.upright
@@ -133,11 +139,14 @@ def execute(
         u = min(max(float(u), lowest), highest)
         commands.set(k, u)
         velocity_before = world.hand_velocity()
-        seen_by_frame.append(servo.frame(
-            u, seen_after, frame_kicks(kicks, k, world.substeps) if kicks else None))
-        hand_accel[k] = accel = (world.hand_velocity() - velocity_before) / FRAME_DT
+        angle_seen, x_seen, velocity_seen = servo.frame(
+            u, seen_after, frame_kicks(kicks, k, world.substeps) if kicks else None)
+        seen_by_frame.append((angle_seen, x_seen))
+        velocity_after = world.hand_velocity()
+        hand_accel[k] = (velocity_after - velocity_before) / FRAME_DT
         if hand_motion is not commands:
-            hand_motion.set(k, accel)
+            hand_motion.set(k, (velocity_seen - velocity_before) / seen_span,
+                            (velocity_after - velocity_seen) / unseen_span if unseen_span else None)
     return TrialRecord(
         t=t, true_states=np.array(true_states), measured_t=t - delay,
         measured=np.array(measured), estimated=estimated,

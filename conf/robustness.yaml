@@ -28,13 +28,15 @@ ranges:
 learners:
   # parametric model, one-pump demonstration, delta_theta adjustment; the balance controller
   # designed for the servo the trials show, the estimator's length calibrated on them where
-  # they contradict the designer's, Eq. 1's u chosen on trial 1 (model.hand_from=auto), the
-  # plan handing over a hand its catch keeps inside the workspace (planner.catch_horizon_s)
+  # they contradict the designer's and its pendulum's losses fitted to them, Eq. 1's u chosen
+  # on trial 1 (model.hand_from=auto), the plan handing over a hand its catch keeps inside the
+  # workspace (planner.catch_horizon_s)
   default: []
   # the paper's own choices: Eq. 5 for a hand that does what it is told, the designer's
   # estimator pendulum throughout, Eq. 1 on the commands, plans blind to the catch
   paper: ["balance.servo_model=false", "robot.estimator.calibrate_length=false",
-          "model.hand_from=commands", "planner.catch_horizon_s=0"]
+          "robot.estimator.calibrate_losses=false", "model.hand_from=commands",
+          "planner.catch_horizon_s=0"]
   # Eq. 1 on the hand's own (encoder) accelerations always, the plan driving the hand
   # through the servo identified on the trials
   through_servo: ["model.hand_from=encoders"]

@@ -13,8 +13,9 @@ moves the mean to that of the `elites` best and the spread towards theirs. It st
 first success (the learner's criterion) or when the budget of trials is spent. What is not the
 swing-up's learning is the learner's, with the config's options: each generation's balance
 controller and the estimator's pendulum come from the trials so far as the learner's would
-(`pipeline.steps.fit.balance_policy`, `estimator_length`: designed for the servo seen in them with
-`balance.servo_model`, calibrated on them with `robot.estimator.calibrate_length`).
+(`pipeline.steps.fit.balance_policy`, `estimator_length`, `estimator_losses`: designed for the
+servo seen in them with `balance.servo_model`, calibrated on them with
+`robot.estimator.calibrate_length` and `calibrate_losses`).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import numpy as np
 from pipeline import io
 from pipeline import settings as stage_settings
 from pipeline.config import Config, plain
-from pipeline.steps.fit import balance_policy, estimator_length
+from pipeline.steps.fit import balance_policy, estimator_length, estimator_losses
 from pipeline.steps.layout import TRIAL_SEED, rng_for
 from pipeline.steps.sequence import DEMONSTRATE, INGEST
 from stages.evaluate import balanced_at_end, evaluate_trial
@@ -90,7 +91,8 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
         # The learner's balance primitive and perception, from the trials so far (as its fit).
         servo = fit_servo(records) if config.balance.servo_model and records else None
         balance = balance_policy(config, job, servo)
-        robot = stage_settings.robot(config, estimator_length(config, rows))
+        robot = stage_settings.robot(config, estimator_length(config, rows),
+                                     estimator_losses(config, records))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:
             draws[0] = mean  # the demonstration's knots: the imitation in knot form

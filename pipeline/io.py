@@ -26,6 +26,7 @@ from stages.vocabulary import (
     Evaluation,
     InputError,
     LearnerState,
+    PendulumLosses,
     Plan,
     Target,
     TaskModel,
@@ -244,6 +245,11 @@ def load_model(path: Path) -> TaskModel:
 def load_estimator_length(path: Path) -> float:
     """Read the estimator's pendulum length (m) the fit stage chose from the model JSON."""
     return float(read_json(path)["estimator_length_m"])
+
+
+def load_estimator_losses(path: Path) -> PendulumLosses:
+    """Read the estimator pendulum's losses the fit stage chose from the model JSON."""
+    return PendulumLosses(**read_json(path)["estimator_losses"])
 
 
 def load_balance(path: Path) -> BalancePolicy:

@@ -22,22 +22,27 @@ from stages.execute.world import FORCE_SHARE, World, build_world, pendulum_lengt
 from stages.ingest.feasibility import HandLimits
 from stages.robot import RobotSettings
 from stages.task import Eq6Weights
-from stages.vocabulary import FRAME_DT, BalancePolicy
+from stages.vocabulary import FRAME_DT, BalancePolicy, PendulumLosses
 
 # The balance phase runs this much longer than success needs, so a catch that is then lost
 # shows as lost.
 BALANCE_MARGIN_S = 1.5
 
 
-def robot(config: Config, estimator_length_m: float | None = None) -> RobotSettings:
+def robot(config: Config, estimator_length_m: float | None = None,
+          losses: PendulumLosses | None = None) -> RobotSettings:
     """The robot with a user's model file made absolute (relative paths are the project's),
-    and the estimator's pendulum length replaced where it was calibrated."""
+    and the estimator pendulum's length and losses replaced where they were calibrated."""
     r = config.robot
     if r.path:
         r = dataclasses.replace(r, path=str(user_path(r.path)))
     if estimator_length_m is not None:
         r = dataclasses.replace(r, estimator=dataclasses.replace(r.estimator,
                                                                  length_m=estimator_length_m))
+    if losses is not None:
+        r = dataclasses.replace(r, estimator=dataclasses.replace(
+            r.estimator, damping_per_s=losses.damping_per_s,
+            friction_rad_s2=losses.friction_rad_s2))
     return r
 
 

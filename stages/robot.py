@@ -80,6 +80,8 @@ class EstimatorSettings:
     calibrate_tolerance: float = field(metadata=FRACTION)
     damping_per_s: float = field(metadata=NON_NEGATIVE)
     friction_rad_s2: float = field(metadata=NON_NEGATIVE)
+    calibrate_losses: bool
+    losses_window_frames: int = field(metadata=POSITIVE)
     accel_noise: float = field(metadata=POSITIVE)
     angular_accel_noise: float = field(metadata=POSITIVE)
     hand_from: HandSignal

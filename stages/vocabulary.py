@@ -81,6 +81,15 @@ class BalancePolicy:
 
 
 @dataclass(frozen=True)
+class PendulumLosses:
+    """What brakes the swinging pendulum in the estimator's model (§3, beyond the paper):
+    theta_ddot gets -damping_per_s theta_dot - friction_rad_s2 sign(theta_dot)."""
+
+    damping_per_s: float
+    friction_rad_s2: float
+
+
+@dataclass(frozen=True)
 class TaskModel:
     """A learned swing-up task model (§4).
 

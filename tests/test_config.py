@@ -85,6 +85,8 @@ def _message(overrides: list[str]) -> str:
     ("robot.estimator.calibrate_tolerance=1.5", "robot.estimator.calibrate_tolerance"),
     ("robot.estimator.damping_per_s=-0.1", "robot.estimator.damping_per_s"),
     ("robot.estimator.friction_rad_s2=-0.1", "robot.estimator.friction_rad_s2"),
+    ("robot.estimator.calibrate_losses=maybe", "robot.estimator.calibrate_losses"),
+    ("robot.estimator.losses_window_frames=0", "robot.estimator.losses_window_frames"),
     ("planner.step_weight=-1", "planner.step_weight"),
     ("robot.servo.force_limit_n=0", "robot.servo.force_limit_n"),
     ("robot.pendulum.air_density_kg_m3=-1", "robot.pendulum.air_density_kg_m3"),

@@ -13,7 +13,8 @@ from stages.execute import execute as run_trial
 def execute(config: Config, job: Path, k: int) -> None:
     """Trial k's record.npz, the robot's estimator calibrated as trial k's fit says."""
     folder = trial_dir(job, k)
-    robot = settings.robot(config, io.load_estimator_length(folder / "model.json"))
+    robot = settings.robot(config, io.load_estimator_length(folder / "model.json"),
+                           io.load_estimator_losses(folder / "model.json"))
     record = run_trial(robot, io.load_plan(folder / "plan.npz").accel,
                        io.load_balance(folder / "model.json"), settings.execution(config),
                        rng_for(config, TRIAL_SEED, k))

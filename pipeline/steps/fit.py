@@ -10,27 +10,45 @@ import numpy as np
 from pipeline import io, settings
 from pipeline.config import Config, plain
 from pipeline.steps.layout import trial_dir
-from stages.fit import fit_balance, fit_parametric, fit_servo, fit_task_model, plannable_servo
-from stages.vocabulary import FRAME_DT, GRAVITY, BalanceData, BalancePolicy
+from stages.fit import (
+    fit_balance,
+    fit_losses,
+    fit_parametric,
+    fit_servo,
+    fit_task_model,
+    plannable_servo,
+    training_rows,
+)
+from stages.vocabulary import (
+    FRAME_DT,
+    GRAVITY,
+    BalanceData,
+    BalancePolicy,
+    PendulumLosses,
+    TrialRecord,
+)
 
 
 def fit(config: Config, job: Path, k: int) -> None:
-    """Trial k's model.json: task model, balance policy and the estimator's pendulum length."""
+    """Trial k's model.json: task model, balance policy and the estimator's pendulum (its
+    length and losses)."""
     database = io.read_npz(trial_dir(job, k - 1) / "database.npz")
     rows = database["rows"]
     model = fit_task_model(plain(config.model.kind), rows, plain(config.model.angle_at),
                            config.model.window_frames, settings.local_model(config))
     # The earlier trials' records are read only where the servo model is used
-    # (balance.servo_model, model.hand_from).
+    # (balance.servo_model, model.hand_from) or the estimator's losses are fitted to them.
     through_servo = str(database["hand_from"]) == "encoders"
+    with_servo = config.balance.servo_model or through_servo
     records = ([io.load_record(trial_dir(job, j) / "record.npz") for j in range(1, k)]
-               if config.balance.servo_model or through_servo else [])
-    servo = fit_servo(records) if records else None  # one fit for both of its uses
+               if with_servo or config.robot.estimator.calibrate_losses else [])
+    servo = fit_servo(records) if with_servo and records else None  # one fit, both uses
     if through_servo and servo is not None:
         model = dataclasses.replace(model, servo=plannable_servo(servo))
     io.write_json(trial_dir(job, k) / "model.json", {
         "task_model": model, "balance": balance_policy(config, job, servo),
-        "estimator_length_m": estimator_length(config, rows)})
+        "estimator_length_m": estimator_length(config, rows),
+        "estimator_losses": estimator_losses(config, records)})
 
 
 def estimator_length(config: Config, rows: np.ndarray) -> float:
@@ -51,6 +69,22 @@ def estimator_length(config: Config, rows: np.ndarray) -> float:
     length = FRAME_DT * GRAVITY / alpha2 if alpha2 > 0 else designed
     contradicted = abs(length / designed - 1.0) > config.robot.estimator.calibrate_tolerance
     return length if contradicted and 0.5 * designed < length < 2 * designed else designed
+
+
+def estimator_losses(config: Config, records: list[TrialRecord]) -> PendulumLosses:
+    """The estimator pendulum's losses (§3, beyond the paper): the designer's
+    (`robot.estimator.damping_per_s`, `friction_rad_s2`), or with
+    `robot.estimator.calibrate_losses` fitted to the trials so far (`stages.fit.fit_losses`):
+    each whole trial up to any hand-over, the free swing after the plan included, its u the
+    hand signal that drives the filter (`robot.estimator.hand_from`).
+    """
+    e = config.robot.estimator
+    if not records or not e.calibrate_losses:
+        return PendulumLosses(e.damping_per_s, e.friction_rad_s2)
+    smoothing = settings.trial_smoothing(config)
+    rows = np.vstack([training_rows(record, j, smoothing, float(record.t[-1]), plain(e.hand_from))
+                      for j, record in enumerate(records, 1)])
+    return fit_losses(rows, plain(config.model.angle_at), e.losses_window_frames)
 
 
 def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -> BalancePolicy:

@@ -77,7 +77,9 @@ TRIAL_STEPS = (
                 "trials/{prev}/learner.json"),
          writes=("trials/{k}/model.json",),
          params=("model.kind", "model.angle_at", "model.window_frames", "model.hand_from",
-                 "model.lwr", "balance", "robot", "trials.max")),
+                 "model.lwr", "balance", "robot", "trials.max",
+                 # the estimator's losses are fitted to the trials smoothed as the model's are
+                 "model.trial_smoother", "model.trial_smoothing", "model.trial_jerk_psd")),
     Step("plan",
          reads=("ingest/demonstration.npz", "trials/{prev}/learner.json",
                 "trials/{prev}/database.npz", "trials/{k}/model.json"),

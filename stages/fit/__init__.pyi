@@ -4,6 +4,7 @@ from .balance import balance_gain, fit_balance
 from .bandwidths import BandwidthSearch
 from .closed_loop import balance_system, catch_hand_response
 from .hand_source import HAND_SOURCES, hand_source
+from .losses import fit_losses
 from .nonparametric import (
     LWR_PERIODIC,
     LocalModelSettings,
@@ -41,7 +42,7 @@ __all__ = [
     "THETA_DOT_K", "THETA_DOT_NEXT", "THETA_K", "THETA_NEXT", "TRIAL", "TrialSmoothing", "U_K",
     "affine_input",
     "balance_gain", "balance_system", "catch_hand_response", "eq1_regression_data",
-    "eq1_residual", "fit_balance", "fit_nonparametric", "fit_parametric", "fit_servo",
+    "eq1_residual", "fit_balance", "fit_losses", "fit_nonparametric", "fit_parametric", "fit_servo",
     "fit_task_model", "hand_source", "linear_coefficients", "local_model", "lwr_data",
     "model_angle", "plannable_servo", "training_rows", "window_sums",
 ]

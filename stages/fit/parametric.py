@@ -29,7 +29,8 @@ def model_angle(theta: np.ndarray, theta_dot: np.ndarray, angle_at: str) -> np.n
     return theta
 
 
-def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarray, np.ndarray]:
+def window_sums(rows: np.ndarray, angle_at: str, window: int, friction: bool = False
+                ) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 1 summed over `window` consecutive frames: regressors and targets for (a1, a2).
 
     Summing theta_dot[m+1] - theta_dot[m] = -a1 theta_dot[m] + a2 f[m] over frames k..k+w-1
@@ -37,9 +38,12 @@ def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarra
     regressors then come from angles and the exact commands, not from estimated velocities,
     whose noise biases a one-step regression on them (errors in variables); the longer sum
     also averages the noise of the target. Windows never cross a gap (a left-out frame) or a
-    trial boundary.
+    trial boundary. With `friction`, a third regressor for a dry friction's deceleration of
+    phi rad/s^2, -phi dt sign(theta_dot[m]) a frame: -dt times the sum of the frames' signs of
+    motion (from the angles).
     """
     gravity_term = _gravity_term(rows, angle_at)
+    motion = np.sign(rows[:, THETA_NEXT] - rows[:, THETA_K])
     regressors, targets = [], []
     for start in range(len(rows) - window + 1):
         end = start + window - 1
@@ -48,8 +52,9 @@ def window_sums(rows: np.ndarray, angle_at: str, window: int) -> tuple[np.ndarra
             continue
         targets.append(rows[end, THETA_DOT_NEXT] - rows[start, THETA_DOT_K])
         regressors.append([-(rows[end, THETA_NEXT] - rows[start, THETA_K]) / FRAME_DT,
-                           gravity_term[start : end + 1].sum()])
-    return np.array(regressors).reshape(-1, 2), np.array(targets)
+                           gravity_term[start : end + 1].sum()]
+                          + ([-FRAME_DT * motion[start : end + 1].sum()] if friction else []))
+    return np.array(regressors).reshape(-1, 3 if friction else 2), np.array(targets)
 
 
 def _gravity_term(rows: np.ndarray, angle_at: str) -> np.ndarray:

@@ -13,8 +13,9 @@ moves the mean to that of the `elites` best and the spread towards theirs. It st
 first success (the learner's criterion) or when the budget of trials is spent. What is not the
 swing-up's learning is the learner's, with the config's options: each generation's balance
 controller and the estimator's pendulum come from the trials so far as the learner's would
-(`pipeline.steps.fit.balance_policy`, `estimator_length`: designed for the servo seen in them with
-`balance.servo_model`, calibrated on them with `robot.estimator.calibrate_length`).
+(`pipeline.steps.fit.balance_policy`, `estimator_length`, `estimator_losses`: designed for the
+servo seen in them with `balance.servo_model`, calibrated on them with
+`robot.estimator.calibrate_length` and `calibrate_losses`).
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from pipeline.settings.fit import trial_smoothing
 from pipeline.settings.robot import robot as robot_settings
 from pipeline.steps import layout
 from pipeline.steps.demonstrate import demonstrate
-from pipeline.steps.fit import balance_policy, estimator_length
+from pipeline.steps.fit import balance_policy, estimator_length, estimator_losses
 from pipeline.steps.ingest import ingest
 from stages.evaluate.evaluation import balanced_at_end, evaluate_trial
 from stages.execute.trial import execute
@@ -94,7 +95,8 @@ def cem_search(config: Config, job: Path, settings: CemSettings,
         # The learner's balance primitive and perception, from the trials so far (as its fit).
         servo = fit_servo(records) if config.balance.servo_model and records else None
         balance = balance_policy(config, job, servo)
-        robot = robot_settings(config, estimator_length(config, rows))
+        robot = robot_settings(config, estimator_length(config, rows),
+                               estimator_losses(config, records))
         draws = rng.normal(mean, std, (settings.population, mean.size))
         if generation == 1:
             draws[0] = mean  # the demonstration's knots: the imitation in knot form

@@ -16,7 +16,8 @@ from stages.execute.trial import execute as run_trial
 def execute(config: Config, job: Path, k: int) -> None:
     """Trial k's record.npz, the robot's estimator calibrated as trial k's fit says."""
     job, model = Path(job), Path(job) / layout.model(k)
-    robot = robot_settings(config, io.load_estimator_length(model))
+    robot = robot_settings(config, io.load_estimator_length(model),
+                           io.load_estimator_losses(model))
     record = run_trial(robot, io.load_plan(job / layout.plan(k)).accel, io.load_balance(model),
                        execution_settings(config), rng_for(config, TRIAL_SEED, k))
     io.save_record(job / layout.record(k), record)

@@ -10,33 +10,46 @@ import numpy as np
 from pipeline import io
 from pipeline.config import Config, plain
 from pipeline.settings.fit import local_model as local_model_settings
+from pipeline.settings.fit import trial_smoothing
 from pipeline.settings.robot import robot_pendulum_length
 from pipeline.steps import layout
 from stages.fit.balance import fit_balance
+from stages.fit.losses import fit_losses
 from stages.fit.parametric import fit_parametric
+from stages.fit.rows import training_rows
 from stages.fit.servo import fit_servo, plannable_servo
 from stages.fit.task_model import fit_task_model
-from stages.vocabulary import FRAME_DT, GRAVITY, BalanceData, BalancePolicy
+from stages.vocabulary import (
+    FRAME_DT,
+    GRAVITY,
+    BalanceData,
+    BalancePolicy,
+    PendulumLosses,
+    TrialRecord,
+)
 
 
 def fit(config: Config, job: Path, k: int) -> None:
-    """Trial k's model.json: task model, balance policy and the estimator's pendulum length."""
+    """Trial k's model.json: task model, balance policy and the estimator's pendulum (its
+    length and losses)."""
     job = Path(job)
     database = io.read_npz(job / layout.database(k - 1))
     rows = database["rows"]
     model = fit_task_model(plain(config.model.kind), rows, plain(config.model.angle_at),
                            config.model.window_frames, local_model_settings(config))
     # The earlier trials' records are read only where the servo model is used
-    # (balance.servo_model, model.hand_from).
+    # (balance.servo_model, model.hand_from) or the estimator's losses are fitted to them.
     through_servo = str(database["hand_from"]) == "encoders"
+    with_servo = config.balance.servo_model or through_servo
     records = ([io.load_record(job / layout.record(j)) for j in range(1, k)]
-               if config.balance.servo_model or through_servo else [])
-    servo = fit_servo(records) if records else None  # one fit for both of its uses
+               if with_servo or config.robot.estimator.calibrate_losses else [])
+    servo = fit_servo(records) if with_servo and records else None  # one fit, both uses
     if through_servo and servo is not None:
         model = dataclasses.replace(model, servo=plannable_servo(servo))
     io.write_json(job / layout.model(k), {
         "task_model": model, "balance": balance_policy(config, job, servo),
-        "estimator_length_m": estimator_length(config, rows)})
+        "estimator_length_m": estimator_length(config, rows),
+        "estimator_losses": estimator_losses(config, records)})
 
 
 def estimator_length(config: Config, rows: np.ndarray) -> float:
@@ -57,6 +70,22 @@ def estimator_length(config: Config, rows: np.ndarray) -> float:
     length = FRAME_DT * GRAVITY / alpha2 if alpha2 > 0 else designed
     contradicted = abs(length / designed - 1.0) > config.robot.estimator.calibrate_tolerance
     return length if contradicted and 0.5 * designed < length < 2 * designed else designed
+
+
+def estimator_losses(config: Config, records: list[TrialRecord]) -> PendulumLosses:
+    """The estimator pendulum's losses (§3, beyond the paper): the designer's
+    (`robot.estimator.damping_per_s`, `friction_rad_s2`), or with
+    `robot.estimator.calibrate_losses` fitted to the trials so far (`stages.fit.fit_losses`):
+    each whole trial up to any hand-over, the free swing after the plan included, its u the
+    hand signal that drives the filter (`robot.estimator.hand_from`).
+    """
+    e = config.robot.estimator
+    if not records or not e.calibrate_losses:
+        return PendulumLosses(e.damping_per_s, e.friction_rad_s2)
+    smoothing = trial_smoothing(config)
+    rows = np.vstack([training_rows(record, j, smoothing, float(record.t[-1]), plain(e.hand_from))
+                      for j, record in enumerate(records, 1)])
+    return fit_losses(rows, plain(config.model.angle_at), e.losses_window_frames)
 
 
 def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -> BalancePolicy:

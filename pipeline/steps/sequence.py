@@ -72,6 +72,13 @@ FIT = Step(
     writes=lambda k: (layout.model(k),),
     params=("model.kind", "model.angle_at", "model.window_frames", "model.lwr", "balance",
             "robot.estimator.calibrate_length", "robot.estimator.calibrate_tolerance",
+            # the estimator's losses: the designer's, or fitted to the trials smoothed as
+            # the model's are
+            "robot.estimator.calibrate_losses", "robot.estimator.damping_per_s",
+            "robot.estimator.friction_rad_s2", "robot.estimator.losses_window_frames",
+            "robot.estimator.hand_from", "model.trial_smoother", "model.trial_smoothing",
+            "model.trial_jerk_psd", "robot.vision.angle_noise_rad",
+            "robot.vision.position_noise_m",
             *WORLD, TRIALS),
 )
 PLAN = Step(

@@ -8,6 +8,7 @@ defaults:
   - planner: default
   - adjust: delta_theta
   - adjust/stall: default
+  - balance: default
   - tracking: sqlite
   - _self_
 
@@ -23,18 +24,6 @@ capture:
   # pendulum to be moving towards upright (theta * theta_dot <= 0).
   angle_rad: 0.5
   velocity_rad_s: 3.0
-
-balance:
-  # Eq. 4 weights on (theta, theta_dot, x, x_dot) and x_ddot for control.dlqr.
-  q: [1200.0, 25.0, 125.0, 50.0]
-  r: 1.5
-  # Design Eq. 5 for the robot's servo as the trials so far show it (`stages.fit.fit_servo`:
-  # commanded to realised hand acceleration, an ARX model in the controller's state; with
-  # a[k] = u[k] the gain is Eq. 5's). Beyond the paper, on by default: the Eq. 4 weights stay
-  # the paper's, and the LQR also knows the servo's lag, which otherwise makes the catch
-  # oscillate into the workspace limit on laggy hands (docs/robustness.md, docs/own-robot.md).
-  # false: Eq. 5 for a hand that does what it is told.
-  servo_model: true
 
 smoothing:
   # Smoothing-spline penalties (scipy make_smoothing_spline `lam`, same for theta and x) used to

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pipeline.config import compose
 from pipeline.settings import robot_pendulum_length
 from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
 from stages.ingest import ingest_balancing
@@ -29,8 +30,17 @@ def closed_loop_radius(coefficients: np.ndarray, gain: np.ndarray) -> float:
     return float(np.max(np.abs(np.linalg.eigvals(a - b @ gain[None, :]))))
 
 
-def test_paper_eq3_and_eq4_give_the_paper_eq5_gains():
-    gain = balance_gain(PAPER_EQ3, PAPER_EQ4_Q, PAPER_EQ4_R)
+@pytest.fixture(scope="module")
+def paper_config():
+    """The default experiment with the paper's balance controller (`balance=paper`)."""
+    return compose(["seed=0", "tracking=off", "balance=paper"])
+
+
+def test_paper_eq3_and_eq4_give_the_paper_eq5_gains(paper_config):
+    """balance=paper holds the paper's Eq. 4 weights; on its Eq. 3 they give its Eq. 5 gains."""
+    b = paper_config.balance
+    assert (b.q, b.r) == (PAPER_EQ4_Q, PAPER_EQ4_R)
+    gain = balance_gain(PAPER_EQ3, b.q, b.r)
     assert gain.shape == (4,)
     np.testing.assert_allclose(gain, PAPER_EQ5_K, rtol=0.02)
 

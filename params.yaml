@@ -160,6 +160,7 @@ balance:
   - 50.0
   r: 1.5
   servo_model: true
+  hand_state_terms: false
 smoothing:
   swing: 1.0e-05
   balance: 0.001

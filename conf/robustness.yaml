@@ -31,9 +31,10 @@ learners:
   # they contradict the designer's, Eq. 1's u chosen on trial 1 (model.hand_from=auto), the
   # plan handing over a hand its catch keeps inside the workspace (planner.catch_horizon_s)
   default: []
-  # the paper's own choices: Eq. 5 for a hand that does what it is told, the designer's
-  # estimator pendulum throughout, Eq. 1 on the commands, plans blind to the catch
-  paper: ["balance.servo_model=false", "robot.estimator.calibrate_length=false",
+  # the paper's own choices: its balance (Eq. 3 whole, Eq. 4's weights throughout) for a hand
+  # that does what it is told, the designer's estimator pendulum throughout, Eq. 1 on the
+  # commands, plans blind to the catch
+  paper: ["balance=paper", "balance.servo_model=false", "robot.estimator.calibrate_length=false",
           "model.hand_from=commands", "planner.catch_horizon_s=0"]
   # Eq. 1 on the hand's own (encoder) accelerations always, the plan driving the hand
   # through the servo identified on the trials

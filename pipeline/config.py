@@ -239,11 +239,13 @@ class CaptureConfig:
 
 @dataclass
 class BalanceConfig:
-    """The balance controller (Eqs. 3-5): LQR weights, and whether it knows the servo."""
+    """The balance controller (Eqs. 3-5): LQR weights, whether it knows the servo, and
+    Eq. 3's form."""
 
     q: list[float] = field(metadata=NON_NEGATIVE)
     r: float = field(metadata=POSITIVE)
     servo_model: bool
+    hand_state_terms: bool
 
 
 @dataclass

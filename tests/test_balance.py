@@ -7,7 +7,9 @@ import pytest
 
 from pipeline.config import compose
 from pipeline.settings import robot_pendulum_length
-from stages.fit import balance_gain, balance_system, catch_hand_response, fit_balance
+from pipeline.steps.fit import balance_design
+from stages.fit.balance import balance_gain, fit_balance
+from stages.fit.closed_loop import balance_system, catch_hand_response
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
 from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
@@ -37,9 +39,10 @@ def paper_config():
 
 
 def test_paper_eq3_and_eq4_give_the_paper_eq5_gains(paper_config):
-    """balance=paper holds the paper's Eq. 4 weights; on its Eq. 3 they give its Eq. 5 gains."""
+    """balance=paper holds the paper's Eq. 4 weights and all of Eq. 3; on the paper's Eq. 3
+    they give its Eq. 5 gains."""
     b = paper_config.balance
-    assert (b.q, b.r) == (PAPER_EQ4_Q, PAPER_EQ4_R)
+    assert (b.q, b.r, b.hand_state_terms) == (PAPER_EQ4_Q, PAPER_EQ4_R, True)
     gain = balance_gain(PAPER_EQ3, b.q, b.r)
     assert gain.shape == (4,)
     np.testing.assert_allclose(gain, PAPER_EQ5_K, rtol=0.02)
@@ -76,15 +79,22 @@ def _balancing_data(config, tmp_path, csv_writer, noise: bool = True):
 
 
 @pytest.fixture(scope="module")
-def fitted(config, tmp_path_factory, csv_writer):
-    """Eq. 3 fitted on the pipeline's synthetic balancing data (seed 0, conf/demo/one_pump)."""
+def balancing(config, tmp_path_factory, csv_writer):
+    """The pipeline's synthetic balancing data (seed 0, conf/demo/one_pump)."""
     data = _balancing_data(config, tmp_path_factory.mktemp("balance"), csv_writer)
     assert data.states.shape == (int(round(30.0 / FRAME_DT)), 4)
-    return fit_balance(data, list(config.balance.q), config.balance.r)
+    return data
+
+
+@pytest.fixture(scope="module")
+def fitted(balancing, config):
+    """The default balance policy on that data (no servo model)."""
+    return fit_balance(balancing, balance_design(config))
 
 
 def test_fitted_eq3_has_the_physical_signs(fitted):
-    theta, theta_dot, _, _, accel = fitted.coefficients
+    theta, theta_dot, x, x_dot, accel = fitted.coefficients
+    assert x == x_dot == 0.0  # the default holds the hand-state terms at zero
     assert theta > 0.0  # upright is unstable: gravity speeds a tilted pendulum up
     assert 0.9 < theta_dot < 1.05  # velocity carries over a frame, little damping
     # The hand's effect dt/l (0.057 for l = 0.29): positive and of that size.
@@ -104,7 +114,7 @@ def test_fitted_balance_gain_stabilises_the_fitted_model(fitted):
 
 def test_fit_on_noise_free_balancing_recovers_the_pendulum(config, tmp_path, csv_writer):
     data = _balancing_data(config, tmp_path, csv_writer, noise=False)
-    policy = fit_balance(data, list(config.balance.q), config.balance.r)
+    policy = fit_balance(data, balance_design(config))
     ideal = FRAME_DT * GRAVITY / robot_pendulum_length(config)
     assert policy.coefficients[0] == pytest.approx(ideal, rel=0.1)
 
@@ -235,3 +245,12 @@ def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_
     assert (b0 + b1) / (1 - p1 - p2) == pytest.approx(1.0, abs=0.1)
     # Succeeds on trial 2 here; a trial's margin keeps one CPU's outcome from being the test.
     assert summary["success"] and summary["trials_to_success"] <= 3, summary["trials"]
+
+
+def test_eq3_credits_the_hand_with_the_pendulums_motion(balancing, paper_config):
+    """The balancing hand's velocity follows the pendulum's, so the full Eq. 3 fit (the
+    paper's) gives the hand's velocity a term several times the paper's own (0.0058): the
+    default holds the hand-state terms at zero."""
+    assert np.corrcoef(balancing.states[:, 1], balancing.states[:, 3])[0, 1] > 0.8
+    paper = fit_balance(balancing, balance_design(paper_config))
+    assert paper.coefficients[3] > 4 * PAPER_EQ3[3]

@@ -15,10 +15,11 @@ from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
 from pipeline.settings import planner as planner_settings
+from pipeline.steps.fit import balance_design
 from pipeline.steps.ingest import ingest_balance
 from pipeline.steps.layout import TRIAL_SEED, rng_for
 from stages.execute import braking_envelope, execute
-from stages.fit import fit_balance
+from stages.fit.balance import fit_balance
 from stages.plan import adjusted_target, plan_swing_up
 from stages.vocabulary import FRAME_DT, BalancePolicy, TaskModel
 
@@ -37,8 +38,7 @@ WRONG_MODELS = {
 @pytest.fixture(scope="module")
 def balance(config, demo_files) -> BalancePolicy:
     """The balance policy fitted on the synthetic balancing data, as trial 1 fits it."""
-    return fit_balance(ingest_balance(config, demo_files[1]), list(config.balance.q),
-                       config.balance.r)
+    return fit_balance(ingest_balance(config, demo_files[1]), balance_design(config))
 
 
 def _trial(config, demo, model: TaskModel, balance: BalancePolicy):

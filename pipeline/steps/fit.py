@@ -10,7 +10,8 @@ import numpy as np
 from pipeline import io, settings
 from pipeline.config import Config, plain
 from pipeline.steps.layout import trial_dir
-from stages.fit import fit_balance, fit_parametric, fit_servo, fit_task_model, plannable_servo
+from stages.fit import fit_parametric, fit_servo, fit_task_model, plannable_servo
+from stages.fit.balance import BalanceDesign, fit_balance
 from stages.vocabulary import FRAME_DT, GRAVITY, BalanceData, BalancePolicy
 
 
@@ -53,11 +54,16 @@ def estimator_length(config: Config, rows: np.ndarray) -> float:
     return length if contradicted and 0.5 * designed < length < 2 * designed else designed
 
 
+def balance_design(config: Config) -> BalanceDesign:
+    """The balance controller's design (`balance`): the Eq. 4 weights and Eq. 3's form."""
+    b = config.balance
+    return BalanceDesign(q=list(b.q), r=b.r, hand_state_terms=b.hand_state_terms)
+
+
 def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -> BalancePolicy:
     """The balance policy (Eqs. 3-5) fitted to the job's ingested balancing data; with
     `balance.servo_model`, for `servo`, the servo seen in the trial records so far
     (`stages.fit.fit_servo`; None before the first trial)."""
     b = io.read_npz(Path(job) / "ingest" / "balancing.npz")
     return fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
-                       list(config.balance.q), config.balance.r,
-                       servo if config.balance.servo_model else None)
+                       balance_design(config), servo if config.balance.servo_model else None)

@@ -6,12 +6,27 @@ A local linear model of the Eq. 3 form is fitted to balancing data; its LQR gain
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import control
 import numpy as np
 
 from stages.fit.closed_loop import balance_system
 from stages.fit.regression import linear_coefficients
 from stages.vocabulary import BalanceData, BalancePolicy
+
+# Eq. 3's features (theta, theta_dot, x, x_dot, x_ddot) a pendulum on a moving hand has: it
+# feels the hand only through its acceleration, not its position or velocity.
+PENDULUM_TERMS = [0, 1, 4]
+
+
+@dataclass(frozen=True)
+class BalanceDesign:
+    """How the balance policy is designed: the Eq. 4 weights and the form of Eq. 3's fit."""
+
+    q: list[float]
+    r: float
+    hand_state_terms: bool  # fit Eq. 3's x and x_dot terms (the paper's), or hold them at 0
 
 
 def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
@@ -26,14 +41,31 @@ def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
     return np.asarray(gain).ravel()
 
 
-def fit_balance(data: BalanceData, q: list[float], r: float,
+def fit_eq3(data: BalanceData, hand_state_terms: bool) -> np.ndarray:
+    """Eq. 3's coefficients by linear regression on balancing data.
+
+    Without `hand_state_terms` the x and x_dot coefficients are held at zero and the other
+    three fitted alone: a balancing hand's velocity follows the pendulum's (correlation about
+    0.9 in the synthetic human's data), so the regression cannot tell them apart and credits
+    the hand's state with part of the pendulum's own motion, a model on which the LQR lets
+    the real hand drift (docs/models.md, "A catch that holds a push").
+    """
+    features = np.column_stack([data.states[:-1], data.accel[:-1]])
+    targets = data.states[1:, 1]
+    if hand_state_terms:
+        return linear_coefficients(features, targets)
+    coefficients = np.zeros(features.shape[1])
+    coefficients[PENDULUM_TERMS] = linear_coefficients(features[:, PENDULUM_TERMS], targets)
+    return coefficients
+
+
+def fit_balance(data: BalanceData, design: BalanceDesign,
                 servo: np.ndarray | None = None) -> BalancePolicy:
     """§5: Eq. 3 fitted to balancing data by linear regression, and its Eq. 5 policy.
 
     The policy is designed for the robot's servo (`stages.fit.fit_servo`; None: a hand that
     does what it is told).
     """
-    features = np.column_stack([data.states[:-1], data.accel[:-1]])
-    coefficients = linear_coefficients(features, data.states[1:, 1])
-    return BalancePolicy(coefficients=coefficients, gain=balance_gain(coefficients, q, r, servo),
-                         servo=servo)
+    coefficients = fit_eq3(data, design.hand_state_terms)
+    return BalancePolicy(coefficients=coefficients,
+                         gain=balance_gain(coefficients, design.q, design.r, servo), servo=servo)

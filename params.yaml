@@ -161,6 +161,13 @@ balance:
   r: 1.5
   servo_model: true
   hand_state_terms: false
+  hold:
+    after_s: 1.0
+    q:
+    - 1200.0
+    - 25.0
+    - 2000.0
+    - 800.0
 smoothing:
   swing: 1.0e-05
   balance: 0.001

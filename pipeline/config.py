@@ -238,14 +238,23 @@ class CaptureConfig:
 
 
 @dataclass
+class HoldConfig:
+    """The balance controller's Eq. 4 weights once the catch is over."""
+
+    after_s: float = field(metadata=NON_NEGATIVE)
+    q: list[float] = field(metadata=NON_NEGATIVE)
+
+
+@dataclass
 class BalanceConfig:
-    """The balance controller (Eqs. 3-5): LQR weights, whether it knows the servo, and
-    Eq. 3's form."""
+    """The balance controller (Eqs. 3-5): LQR weights for the catch and for holding the
+    pendulum after it, whether it knows the servo, and Eq. 3's form."""
 
     q: list[float] = field(metadata=NON_NEGATIVE)
     r: float = field(metadata=POSITIVE)
     servo_model: bool
     hand_state_terms: bool
+    hold: HoldConfig | None
 
 
 @dataclass
@@ -447,6 +456,8 @@ def _experiment_relations(config: Config, node: str = "") -> None:
                 f"one kick per time of robot.disturbance.times_s ({len(kicks.times_s)})")
     if len(config.balance.q) != 4:
         _refuse("balance.q", config.balance.q, "4 entries (theta, theta_dot, x, x_dot)")
+    if config.balance.hold is not None and len(config.balance.hold.q) != 4:
+        _refuse("balance.hold.q", config.balance.hold.q, "4 entries (theta, theta_dot, x, x_dot)")
     _check_search("adjust", adjust.strategy, adjust.initial)
     if adjust.strategy == Strategy.auto and not adjust.candidates:
         _refuse("adjust.candidates", {}, "task parameters for adjust=auto to choose from "

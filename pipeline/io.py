@@ -249,9 +249,11 @@ def load_estimator_length(path: Path) -> float:
 def load_balance(path: Path) -> BalancePolicy:
     """Read the balance policy from the model JSON."""
     d = read_json(path)["balance"]
-    servo = d.get("servo")
+    servo, hold = d.get("servo"), d.get("hold_gain")
     return BalancePolicy(coefficients=np.array(d["coefficients"]), gain=np.array(d["gain"]),
-                         servo=None if servo is None else np.array(servo))
+                         servo=None if servo is None else np.array(servo),
+                         hold_gain=None if hold is None else np.array(hold),
+                         hold_after_frames=int(d.get("hold_after_frames", 0)))
 
 
 def load_evaluation(path: Path) -> Evaluation:

@@ -71,13 +71,17 @@ class BalancePolicy:
     """The balance primitive (§5): the local linear model (Eq. 3) and its LQR gain (Eq. 5).
 
     `coefficients` predict theta_dot[k+1] from (theta, theta_dot, x, x_dot, x_ddot);
-    the policy is u = -gain @ state. `servo` is the servo model the gain was designed for
-    (`stages.fit.fit_servo`), None for a hand that does what it is told (Eq. 5 as the paper's).
+    the policy is u = -gain @ state, and from `hold_after_frames` after the take-over
+    u = -hold_gain @ state where a hold gain is given. `servo` is the servo model the gains
+    were designed for (`stages.fit.fit_servo`), None for a hand that does what it is told
+    (Eq. 5 as the paper's).
     """
 
     coefficients: np.ndarray
     gain: np.ndarray
     servo: np.ndarray | None = None
+    hold_gain: np.ndarray | None = None
+    hold_after_frames: int = 0
 
 
 @dataclass(frozen=True)

@@ -144,6 +144,7 @@ BAD_CONFIG = {  # override: the field the message must name
     "robot.hand.workspace_m=inf": "robot.hand.workspace_m",
     "adjust.initial=nan": "adjust.initial",
     "balance.q=[1200,25,inf,50]": "balance.q[2]",
+    "balance.hold.q=[1200,25,2000]": "balance.hold.q",
     "robot.physics_hz=0": "robot.physics_hz",
     "trials.max=0": "trials.max",
     "model=nonexistent": "model/nonexistent",

@@ -8,8 +8,8 @@ import pytest
 from pipeline.config import compose
 from pipeline.settings import robot_pendulum_length
 from pipeline.steps.fit import balance_design
-from stages.fit.balance import balance_gain, fit_balance
-from stages.fit.closed_loop import balance_system, catch_hand_response
+from stages.fit.balance import BalanceDesign, balance_gain, fit_balance
+from stages.fit.closed_loop import balance_system, catch_hand_response, push_hand_response
 from stages.ingest import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
 from stages.vocabulary import FRAME_DT, GRAVITY, BalancePolicy
@@ -39,10 +39,10 @@ def paper_config():
 
 
 def test_paper_eq3_and_eq4_give_the_paper_eq5_gains(paper_config):
-    """balance=paper holds the paper's Eq. 4 weights and all of Eq. 3; on the paper's Eq. 3
-    they give its Eq. 5 gains."""
+    """balance=paper holds the paper's Eq. 4 weights, all of Eq. 3 and no hold weights; on
+    the paper's Eq. 3 they give its Eq. 5 gains."""
     b = paper_config.balance
-    assert (b.q, b.r, b.hand_state_terms) == (PAPER_EQ4_Q, PAPER_EQ4_R, True)
+    assert (b.q, b.r, b.hand_state_terms, b.hold) == (PAPER_EQ4_Q, PAPER_EQ4_R, True, None)
     gain = balance_gain(PAPER_EQ3, b.q, b.r)
     assert gain.shape == (4,)
     np.testing.assert_allclose(gain, PAPER_EQ5_K, rtol=0.02)
@@ -107,9 +107,12 @@ def test_fitted_eq3_theta_coefficient_is_physically_sensible(fitted):
 
 
 def test_fitted_balance_gain_stabilises_the_fitted_model(fitted):
-    assert closed_loop_radius(fitted.coefficients, fitted.gain) < 1.0
-    # Same signs as the paper's Eq. 5 gain (u = -K x).
-    np.testing.assert_array_equal(np.sign(fitted.gain), np.sign(PAPER_EQ5_K))
+    """Both gains, the catch's and (from 1 s after the take-over) the hold's, stabilise the
+    fitted Eq. 3 with the signs of the paper's Eq. 5 gain (u = -K x)."""
+    assert fitted.hold_gain is not None and fitted.hold_after_frames == 60
+    for gain in (fitted.gain, fitted.hold_gain):
+        assert closed_loop_radius(fitted.coefficients, gain) < 1.0
+        np.testing.assert_array_equal(np.sign(gain), np.sign(PAPER_EQ5_K))
 
 
 def test_fit_on_noise_free_balancing_recovers_the_pendulum(config, tmp_path, csv_writer):
@@ -247,10 +250,141 @@ def test_the_plan_through_the_identified_servo_swings_a_lagging_hand_up(through_
     assert summary["success"] and summary["trials_to_success"] <= 3, summary["trials"]
 
 
-def test_eq3_credits_the_hand_with_the_pendulums_motion(balancing, paper_config):
-    """The balancing hand's velocity follows the pendulum's, so the full Eq. 3 fit (the
-    paper's) gives the hand's velocity a term several times the paper's own (0.0058): the
-    default holds the hand-state terms at zero."""
+def delay_margin_frames(policy: BalancePolicy, gain: np.ndarray) -> float:
+    """The delay (frames) the loop broken at the hand's command tolerates before it goes
+    unstable: the smallest phase margin over its gain crossovers divided by their frequency."""
+    a, b = balance_system(policy.coefficients, servo=policy.servo)
+    w = np.linspace(1e-3, np.pi, 20000)  # rad per frame
+    loop = np.array([(gain @ np.linalg.solve(np.exp(1j * f) * np.eye(a.shape[0]) - a, b))[0]
+                     for f in w])
+    crossings = np.flatnonzero(np.diff(np.sign(np.abs(loop) - 1.0)))
+    return float(min(np.abs(np.angle(-loop[i])) / w[i] for i in crossings))
+
+
+@pytest.fixture(scope="module")
+def trial_policies(job, config, paper_config):
+    """The seed-0 job's trial 2 balance policy (the default's), and the paper's for the same
+    balancing data and servo."""
+    from pipeline import io
+    from pipeline.steps.fit import balance_policy
+
+    folder, _ = job
+    default = io.load_balance(folder / "trials" / "2" / "model.json")
+    return default, balance_policy(paper_config, folder, default.servo)
+
+
+def test_eq3_credits_the_hand_with_the_pendulums_motion(balancing, trial_policies):
+    """The balancing hand's velocity follows the pendulum's, so the full Eq. 3 fit gives the
+    hand's velocity a term several times the paper's own (0.0058); the paper's gain on that
+    model expects a push to move the hand far less than it does on Eq. 3 without those terms,
+    the pendulum as it feels the hand, and holding them at zero undoes it."""
+    default, paper = trial_policies
     assert np.corrcoef(balancing.states[:, 1], balancing.states[:, 3])[0, 1] > 0.8
-    paper = fit_balance(balancing, balance_design(paper_config))
     assert paper.coefficients[3] > 4 * PAPER_EQ3[3]
+    assert default.coefficients[2] == default.coefficients[3] == 0.0
+    blind = round(0.12 / FRAME_DT)
+    believed = np.abs(push_hand_response(paper, 300, blind, 120)).max()
+    on_pendulum = BalancePolicy(default.coefficients, paper.gain, paper.servo)
+    assert np.abs(push_hand_response(on_pendulum, 300, blind, 120)).max() > 1.3 * believed
+
+
+def test_the_hold_weights_are_the_stiffest_that_keep_two_frames_of_delay_margin(
+        balancing, trial_policies):
+    """Hand weights 16 times the paper's keep at least 2 frames (1/30 s) of delay margin,
+    64 times do not; after the catch the hold gain moves the hand at least a fifth less far
+    per rad/s of a push, unseen for the camera's 0.12 s, than the catch's (the paper's)."""
+    default, _ = trial_policies
+    servo = default.servo
+    margins = {}
+    for factor in (1, 16, 64):
+        design = BalanceDesign([1200.0, 25.0, 125.0 * factor, 50.0 * factor], 1.5, False)
+        policy = fit_balance(balancing, design, servo)
+        margins[factor] = delay_margin_frames(policy, policy.gain)
+    assert margins[1] > margins[16] >= 2.0 > margins[64], margins
+    np.testing.assert_allclose(default.hold_gain, fit_balance(balancing, BalanceDesign(
+        [1200.0, 25.0, 2000.0, 800.0], 1.5, False), servo).gain, rtol=1e-6)
+    blind = round(0.12 / FRAME_DT)
+    held = np.abs(push_hand_response(default, 300, blind, 120)).max()
+    caught = np.abs(push_hand_response(default, 300, blind, 0)).max()  # still the catch gain
+    assert held < 0.8 * caught
+    assert held < 0.25  # m per rad/s
+
+
+def test_a_push_while_balancing_keeps_the_hand_inside_the_workspace(config, job, trial_policies):
+    """The seed-0 job's successful trial run again on the MuJoCo robot with a push of 1.5
+    rad/s on theta_dot 2 s after the take-over: the default balance brings the pendulum back
+    with the hand inside the workspace; the paper's, the same plan and noise, runs the hand
+    into the workspace limit and loses the pendulum. (A push of 2 rad/s reaches the limit
+    whatever the balance: docs/models.md, "A catch that holds a push".)"""
+    import dataclasses
+
+    from pipeline import io, settings
+    from pipeline.steps.layout import TRIAL_SEED, rng_for
+    from stages.evaluate import balanced_at_end
+    from stages.execute import execute
+    from stages.robot import DisturbanceSettings
+
+    folder, summary = job
+    k = summary["trials_to_success"]
+    trial = folder / "trials" / str(k)
+    robot = settings.robot(config, io.load_estimator_length(trial / "model.json"))
+    robot = dataclasses.replace(robot, disturbance=DisturbanceSettings([2.0], [1.5]))
+    plan = io.load_plan(trial / "plan.npz")
+    default, paper = trial_policies
+    for policy, holds in ((default, True), (paper, False)):
+        record = execute(robot, plan.accel, policy, settings.execution(config),
+                         rng_for(config, TRIAL_SEED, k))
+        after = record.switch_frame + round(2.0 / FRAME_DT)
+        peak = np.abs(record.true_states[after:, 2]).max()
+        assert balanced_at_end(record, config.success.angle_rad) == holds, peak
+        assert record.at_limit[after:].any() != holds, peak
+        if holds:
+            assert peak < 0.48, peak
+
+
+def least_excursion(kick: float, blind_frames: int, accel_limit: float = 30.0,
+                    length: float = 0.29, frames: int = 180) -> float:
+    """The least peak |x| with which any hand motion within ±accel_limit brings the idealised
+    pendulum (length m, linearised) back to rest upright with the hand at the centre, after a
+    push of `kick` rad/s it does not react to for `blind_frames`: a linear program."""
+    from scipy.linalg import expm
+    from scipy.optimize import linprog
+
+    continuous = np.zeros((5, 5))
+    continuous[0, 1] = continuous[2, 3] = 1.0
+    continuous[1, 0] = GRAVITY / length
+    continuous[1, 4], continuous[3, 4] = 1.0 / length, 1.0  # theta'' = (g theta + a) / l
+    step = expm(continuous * FRAME_DT)
+    a, b = step[:4, :4], step[:4, 4]
+    free = np.linalg.matrix_power(a, blind_frames) @ np.array([0.0, kick, 0.0, 0.0])
+    # State k = a^k free + sum_j a^(k-1-j) b u_j; variables u_0..u_{n-1} and the peak z.
+    powers = [np.eye(4)]
+    for _ in range(frames):
+        powers.append(a @ powers[-1])
+    effect = np.zeros((frames + 1, 4, frames))
+    for k in range(1, frames + 1):
+        for j in range(k):
+            effect[k, :, j] = powers[k - 1 - j] @ b
+    position = np.hstack([effect[:, 2], -np.ones((frames + 1, 1))])
+    hand = np.array([p @ free for p in powers])[:, 2]
+    result = linprog(np.eye(frames + 1)[-1],
+                     A_ub=np.vstack([position, position * [*([-1.0] * frames), 1.0]]),
+                     b_ub=np.concatenate([-hand, hand]),
+                     A_eq=np.hstack([effect[-1], np.zeros((4, 1))]),
+                     b_eq=-(powers[-1] @ free),
+                     bounds=[(-accel_limit, accel_limit)] * frames + [(0.0, None)])
+    assert result.status == 0, result.message
+    return float(result.fun)
+
+
+def test_no_balance_holds_a_push_past_2_rad_s_in_the_workspace():
+    """Seen only when the camera shows it (0.12 s, 7 frames), a push of 2 rad/s needs 0.36 m
+    of the ±0.5 m workspace even from an ideal controller within the robot's ±30 m/s² and a hand
+    that does what it is told, 2.5 rad/s 0.50 m and 3 rad/s 0.66 m; 3 frames later, about when
+    the filter's velocity catches up with a push, 2 rad/s needs 0.55 m."""
+    blind = round(0.12 / FRAME_DT)
+    assert least_excursion(1.5, blind) == pytest.approx(0.244, abs=0.01)
+    assert least_excursion(2.0, blind) == pytest.approx(0.360, abs=0.01)
+    assert least_excursion(2.5, blind) > 0.49
+    assert least_excursion(3.0, blind) > 0.6
+    assert least_excursion(2.0, blind + 3) > 0.5

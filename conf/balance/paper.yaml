@@ -1,6 +1,6 @@
 # The paper's balance controller (§5): Eq. 3 with all five terms fitted to the balancing data,
-# Eq. 5's LQR gain from the Eq. 4 weights (tests/test_balance.py checks that the paper's Eq. 3
-# and these weights give its Eq. 5 gains).
+# Eq. 5's LQR gain from the Eq. 4 weights throughout (tests/test_balance.py checks that the
+# paper's Eq. 3 and these weights give its Eq. 5 gains).
 # Eq. 4 weights on (theta, theta_dot, x, x_dot) and x_ddot for control.dlqr.
 q: [1200.0, 25.0, 125.0, 50.0]
 r: 1.5
@@ -14,3 +14,5 @@ servo_model: true
 # Eq. 3's terms in the hand's position x and velocity x_dot: fitted (true, the paper's) or held
 # at zero (false).
 hand_state_terms: true
+# Other Eq. 4 weights once the catch is over (null: these throughout).
+hold: null

@@ -55,9 +55,13 @@ def estimator_length(config: Config, rows: np.ndarray) -> float:
 
 
 def balance_design(config: Config) -> BalanceDesign:
-    """The balance controller's design (`balance`): the Eq. 4 weights and Eq. 3's form."""
+    """The balance controller's design (`balance`): the catch's Eq. 4 weights, the hold's from
+    `balance.hold.after_s` after the take-over (none: the catch's throughout), Eq. 3's form."""
     b = config.balance
-    return BalanceDesign(q=list(b.q), r=b.r, hand_state_terms=b.hand_state_terms)
+    hold = b.hold
+    return BalanceDesign(q=list(b.q), r=b.r, hand_state_terms=b.hand_state_terms,
+                         hold_q=None if hold is None else list(hold.q),
+                         hold_after_frames=0 if hold is None else round(hold.after_s / FRAME_DT))
 
 
 def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -> BalancePolicy:

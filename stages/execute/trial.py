@@ -93,7 +93,8 @@ def execute(
     # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
     # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
     near_upright = math.cos(settings.capture_angle) - 1e-9
-    lqr_gain = -balance.gain[:4] if balance is not None else None  # Eq. 5's u = -K x
+    gain = balance.gain if balance is not None else None
+    lqr_gain = -gain[:4] if gain is not None else None  # Eq. 5's u = -K x
     # A frame's bookkeeping in plain floats and lists, made arrays after the trial (the same
     # numbers as world.state()): numpy's per-element calls cost more than the arithmetic.
     true_states, measured, at_limit, times = [], [], [], t.tolist()
@@ -115,14 +116,18 @@ def execute(
             switch = k
             kicks = kick_schedule(robot.disturbance, k * world.substeps, world.timestep, sign)
         if switch >= 0:
+            if balance.hold_gain is not None and k - switch == balance.hold_after_frames:
+                # The catch is over: the policy's gain for holding the pendulum from here on.
+                gain = balance.hold_gain
+                lqr_gain = -gain[:4]
             state = estimated[k].copy()
             # wrap_angle in plain floats (the same arithmetic as numpy's remainder).
             state[0] = (float(state[0]) + math.pi) % (2 * math.pi) - math.pi
             u = float(lqr_gain @ state)
-            if balance.gain.size == 7:  # designed for the servo: its recent accelerations
+            if gain.size == 7:  # designed for the servo: its recent accelerations
                 past = (hand_accel[k - 1] if k else 0.0, hand_accel[k - 2] if k > 1 else 0.0,
                         commands.values[k - 1] if k else 0.0)
-                u -= float(balance.gain[4:] @ np.array(past))
+                u -= float(gain[4:] @ np.array(past))
             mode[k] = 1
         elif k < n_open:
             u = open_loop[k]

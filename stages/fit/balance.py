@@ -22,11 +22,14 @@ PENDULUM_TERMS = [0, 1, 4]
 
 @dataclass(frozen=True)
 class BalanceDesign:
-    """How the balance policy is designed: the Eq. 4 weights and the form of Eq. 3's fit."""
+    """How the balance policy is designed: Eq. 4 weights for the catch (and, optionally,
+    others for holding the pendulum once the catch is over) and the form of Eq. 3's fit."""
 
     q: list[float]
     r: float
     hand_state_terms: bool  # fit Eq. 3's x and x_dot terms (the paper's), or hold them at 0
+    hold_q: list[float] | None = None  # Eq. 4 weights from hold_after_frames on; None: q
+    hold_after_frames: int = 0
 
 
 def balance_gain(coefficients: np.ndarray, q: list[float], r: float,
@@ -64,8 +67,11 @@ def fit_balance(data: BalanceData, design: BalanceDesign,
     """§5: Eq. 3 fitted to balancing data by linear regression, and its Eq. 5 policy.
 
     The policy is designed for the robot's servo (`stages.fit.fit_servo`; None: a hand that
-    does what it is told).
+    does what it is told), with the design's hold gain if it has hold weights.
     """
     coefficients = fit_eq3(data, design.hand_state_terms)
+    hold = (None if design.hold_q is None
+            else balance_gain(coefficients, design.hold_q, design.r, servo))
     return BalancePolicy(coefficients=coefficients,
-                         gain=balance_gain(coefficients, design.q, design.r, servo), servo=servo)
+                         gain=balance_gain(coefficients, design.q, design.r, servo), servo=servo,
+                         hold_gain=hold, hold_after_frames=design.hold_after_frames)

@@ -36,6 +36,30 @@ def balance_system(coefficients: np.ndarray, dt: float = FRAME_DT,
     return big_a, big_b
 
 
+def closed_loop(policy: BalancePolicy, gain: np.ndarray) -> np.ndarray:
+    """A - B K: Eq. 3 (with the policy's servo) closed by `gain`, one of the policy's gains."""
+    servo = None if policy.servo is None else np.asarray(policy.servo, dtype=float)
+    a, b = balance_system(np.asarray(policy.coefficients, dtype=float), servo=servo)
+    if np.size(gain) != a.shape[0]:
+        raise ValueError(f"a balance gain of {np.size(gain)} entries for a state of "
+                         f"{a.shape[0]}: the policy's servo model is missing")
+    return a - b @ np.asarray(gain, dtype=float)[None, :]
+
+
+def _hand_positions(policy: BalancePolicy, state: np.ndarray, frames: int,
+                    first_frame: int = 0) -> np.ndarray:
+    """The hand's position over `frames` frames of the closed loop from `state` (columns:
+    initial states), the catch gain switching to the hold gain as the executor switches it;
+    `first_frame` is the frame after the take-over `state` is at."""
+    catch = closed_loop(policy, policy.gain)
+    hold = catch if policy.hold_gain is None else closed_loop(policy, policy.hold_gain)
+    response = np.empty((frames, state.shape[1]))
+    for k in range(frames):
+        response[k] = state[2]
+        state = (hold if first_frame + k >= policy.hold_after_frames else catch) @ state
+    return response
+
+
 def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
     """The hand's position over `frames` frames of a catch by the balance policy: (frames, 2).
 
@@ -46,16 +70,26 @@ def catch_hand_response(policy: BalancePolicy, frames: int) -> np.ndarray:
     `response @ (x, x_dot)`, plus the part of where the pendulum arrives (which Δθ moves, and
     the planner's catch term leaves out).
     """
-    servo = None if policy.servo is None else np.asarray(policy.servo, dtype=float)
-    a, b = balance_system(np.asarray(policy.coefficients, dtype=float), servo=servo)
-    if np.size(policy.gain) != a.shape[0]:
-        raise ValueError(f"a balance gain of {np.size(policy.gain)} entries for a state of "
-                         f"{a.shape[0]}: the policy's servo model is missing")
-    closed = a - b @ np.asarray(policy.gain, dtype=float)[None, :]
-    state = np.zeros((a.shape[0], 2))
+    state = np.zeros((np.size(policy.gain), 2))
     state[2, 0] = state[3, 1] = 1.0
-    response = np.empty((frames, 2))
-    for k in range(frames):
-        response[k] = state[2]
-        state = closed @ state
-    return response
+    return _hand_positions(policy, state, frames)
+
+
+def push_hand_response(policy: BalancePolicy, frames: int, blind_frames: int,
+                       after_frames: int) -> np.ndarray:
+    """The hand's position over `frames` frames after a push of 1 rad/s on theta_dot while the
+    policy balances at rest, `after_frames` after the take-over: (frames,).
+
+    For `blind_frames` (the camera's delay) the controller does not see the push and holds
+    the hand still; then it acts on the true state. The closed loop is linear: a push of
+    v rad/s moves the hand v times as far.
+    """
+    a, _ = balance_system(np.asarray(policy.coefficients, dtype=float),
+                          servo=None if policy.servo is None else np.asarray(policy.servo))
+    state = np.zeros(a.shape[0])
+    state[1] = 1.0
+    for _ in range(blind_frames):
+        state = a @ state
+    seen = _hand_positions(policy, state[:, None], frames - blind_frames,
+                           after_frames + blind_frames)[:, 0]
+    return np.concatenate([np.zeros(blind_frames), seen])

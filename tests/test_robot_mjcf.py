@@ -182,12 +182,16 @@ def test_the_built_robot_is_unchanged_by_its_model_reading(config):
 
 def test_the_cartpole_learns_to_swing_up_from_the_rescaled_demonstration(tmp_path):
     """The whole pipeline on the cart-pole model, the 0.18 m demonstration rescaled to its
-    0.41 m pole: seed 2's imitation is caught and lost, and Eq. 1 fitted on it is the robot's
-    pendulum (alpha2 = dt g / l = 0.40, not the demonstrator's 0.91)."""
+    0.41 m pole: the default balance holds seed 2's imitation; the paper's catches it and
+    loses it, and Eq. 1 fitted on it is the robot's pendulum (alpha2 = dt g / l = 0.40, not the
+    demonstrator's 0.91)."""
     from pipeline.steps.sequence import run_trials
 
-    config = compose([*CARTPOLE, "seed=2", "tracking=off", "demo.rescale=true"])
-    summary = run_trials(config, tmp_path)
+    overrides = [*CARTPOLE, "seed=2", "tracking=off", "demo.rescale=true"]
+    summary = run_trials(compose(overrides), tmp_path / "default")
+    assert summary["trials_to_success"] == 1, summary["trials"]
+    summary = run_trials(compose([*overrides, "balance=paper"]), tmp_path / "paper")
+    assert summary["trials"][0]["outcome"] == "caught_then_lost", summary["trials"]
     assert summary["success"] and summary["trials_to_success"] <= 3, summary["trials"]
     alpha2 = summary["trials"][1]["alpha2"]
     assert alpha2 == pytest.approx(FRAME_DT * 9.81 / 0.4095, rel=0.03)

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from test_execute import reference_position, settings_for
 
 from pipeline.seeds import TRIAL_SEED, rng_for
+from pipeline.settings.fit import balance_design
 from pipeline.settings.plan import planner as planner_settings
 from pipeline.steps.ingest import ingest_balance
 from stages.execute.envelope import braking_envelope
@@ -41,8 +42,7 @@ WRONG_MODELS = {
 @pytest.fixture(scope="module")
 def balance(config, demo_files) -> BalancePolicy:
     """The balance policy fitted on the synthetic balancing data, as trial 1 fits it."""
-    return fit_balance(ingest_balance(config, demo_files[1]), list(config.balance.q),
-                       config.balance.r)
+    return fit_balance(ingest_balance(config, demo_files[1]), balance_design(config))
 
 
 def _trial(config, demo, model: TaskModel, balance: BalancePolicy):

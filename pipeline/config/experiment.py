@@ -227,12 +227,23 @@ class CaptureConfig:
 
 
 @dataclass
+class HoldConfig:
+    """The balance controller's Eq. 4 weights once the catch is over."""
+
+    after_s: float = field(metadata=NON_NEGATIVE)
+    q: list[float] = field(metadata=NON_NEGATIVE)
+
+
+@dataclass
 class BalanceConfig:
-    """The balance controller (Eqs. 3-5): LQR weights, and whether it knows the servo."""
+    """The balance controller (Eqs. 3-5): LQR weights for the catch and for holding the
+    pendulum after it, whether it knows the servo, and Eq. 3's form."""
 
     q: list[float] = field(metadata=NON_NEGATIVE)
     r: float = field(metadata=POSITIVE)
     servo_model: bool
+    hand_state_terms: bool
+    hold: HoldConfig | None
 
 
 @dataclass

@@ -74,6 +74,9 @@ def _experiment_relations(config: Config, node: str = "") -> None:
                 f"one kick per time of robot.disturbance.times_s ({len(kicks.times_s)})")
     if len(config.balance.q) != 4:
         refuse(_key(node, "balance.q"), config.balance.q, "4 entries (theta, theta_dot, x, x_dot)")
+    if config.balance.hold is not None and len(config.balance.hold.q) != 4:
+        refuse(_key(node, "balance.hold.q"), config.balance.hold.q,
+               "4 entries (theta, theta_dot, x, x_dot)")
     _check_search(_key(node, "adjust"), adjust.strategy, adjust.initial)
     if adjust.strategy == Strategy.auto and not adjust.candidates:
         refuse(_key(node, "adjust.candidates"), {},

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from pipeline.config import Config, plain
+from stages.fit.balance import BalanceDesign
 from stages.fit.bandwidths import BandwidthSearch
 from stages.fit.nonparametric import LocalModelSettings
 from stages.fit.rows import TrialSmoothing
+from stages.vocabulary import FRAME_DT
 
 
 def trial_smoothing(config: Config) -> TrialSmoothing:
@@ -26,3 +28,13 @@ def local_model(config: Config) -> LocalModelSettings:
     return LocalModelSettings(ridge=m.ridge, cutoff=m.cutoff, oversmoothing=m.oversmoothing,
                               search=search, bandwidths=fixed, inputs=tuple(plain(m.inputs)),
                               required=tuple(plain(m.required)), local_form=plain(m.local_form))
+
+
+def balance_design(config: Config) -> BalanceDesign:
+    """The balance controller's design (`balance`): the catch's Eq. 4 weights, the hold's from
+    `balance.hold.after_s` after the take-over (none: the catch's throughout), Eq. 3's form."""
+    b = config.balance
+    hold = b.hold
+    return BalanceDesign(q=list(b.q), r=b.r, hand_state_terms=b.hand_state_terms,
+                         hold_q=None if hold is None else list(hold.q),
+                         hold_after_frames=0 if hold is None else round(hold.after_s / FRAME_DT))

@@ -10,7 +10,7 @@ import numpy as np
 from pipeline import io
 from pipeline.config import Config, plain
 from pipeline.settings.fit import local_model as local_model_settings
-from pipeline.settings.fit import trial_smoothing
+from pipeline.settings.fit import balance_design, trial_smoothing
 from pipeline.settings.robot import robot_pendulum_length
 from pipeline.steps import layout
 from stages.fit.balance import fit_balance
@@ -94,5 +94,4 @@ def balance_policy(config: Config, job: Path, servo: np.ndarray | None = None) -
     (`stages.fit.fit_servo`; None before the first trial)."""
     b = io.read_npz(Path(job) / layout.BALANCING)
     return fit_balance(BalanceData(str(b["source"]), b["states"], b["accel"]),
-                       list(config.balance.q), config.balance.r,
-                       servo if config.balance.servo_model else None)
+                       balance_design(config), servo if config.balance.servo_model else None)

@@ -264,6 +264,7 @@ stages:
       - stages/fit/balance.py
       - stages/fit/bandwidths.py
       - stages/fit/closed_loop.py
+      - stages/fit/losses.py
       - stages/fit/lwr.py
       - stages/fit/nonparametric.py
       - stages/fit/parametric.py
@@ -295,6 +296,16 @@ stages:
       - balance
       - robot.estimator.calibrate_length
       - robot.estimator.calibrate_tolerance
+      - robot.estimator.calibrate_losses
+      - robot.estimator.damping_per_s
+      - robot.estimator.friction_rad_s2
+      - robot.estimator.losses_window_frames
+      - robot.estimator.hand_from
+      - model.trial_smoother
+      - model.trial_smoothing
+      - model.trial_jerk_psd
+      - robot.vision.angle_noise_rad
+      - robot.vision.position_noise_m
       - robot.path
       - robot.slider
       - robot.hinge
@@ -493,6 +504,7 @@ stages:
       - stages/execute/mjcf.py
       - stages/execute/world.py
       - stages/fit/__init__.py
+      - stages/fit/balance.py
       - stages/fit/bandwidths.py
       - stages/fit/closed_loop.py
       - stages/fit/hand_source.py

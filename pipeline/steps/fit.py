@@ -9,8 +9,8 @@ import numpy as np
 
 from pipeline import io
 from pipeline.config import Config, plain
-from pipeline.settings.fit import local_model as local_model_settings
 from pipeline.settings.fit import balance_design, trial_smoothing
+from pipeline.settings.fit import local_model as local_model_settings
 from pipeline.settings.robot import robot_pendulum_length
 from pipeline.steps import layout
 from stages.fit.balance import fit_balance

@@ -14,6 +14,17 @@ defaults:
 
 seed: 0  # vision noise of the demonstration and of every trial derive from it
 
+adjust:
+  # How a running task-level search moves, whichever parameter it searches: secant (beyond the
+  # paper) sizes each move by the realised miss of the arrival energy at the plan's end (a
+  # secant through the last two trials, regula falsi once a value above and one below bracket
+  # the aim), between the strategy's min_step and initial; bisection is §6.3's (the paper's
+  # Table 1): +-initial, steps of `step` until the outcome flips, then halving.
+  update: secant
+  # An arrival-energy miss (e: 0 hanging, 1 upright at rest) below this is no measure of how
+  # far to move: the secant then moves by min_step the way the trial's verdict says.
+  tolerance: 0.01
+
 trials:
   max: 8  # trials of fit -> plan -> execute -> evaluate before giving up
 

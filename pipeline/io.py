@@ -18,6 +18,7 @@ import numpy as np
 from pipeline.atomic import atomic_write, write_text
 from stages.errors import InputError
 from stages.vocabulary import (
+    ArrivalBand,
     BalancePolicy,
     Demonstration,
     Evaluation,
@@ -132,20 +133,37 @@ def load_demonstration(path: Path) -> Demonstration:
 
 
 def save_plan(path: Path, plan: Plan) -> None:
-    """Write a plan with its target."""
+    """Write a plan with its target (and the catchable band it was chosen from, if any)."""
+    target, band = plan.target, plan.target.band
+    banded = {} if band is None else {
+        "band_parameter": band.parameter, "band_values": np.asarray(band.values),
+        "band_caught": np.asarray(band.caught),
+        "band_ends": np.array([np.nan if v is None else v for v in (
+            band.low, band.high, band.energy_low, band.energy_high, band.centre)])}
     write_npz(path, kind=plan.kind, accel=plan.accel, states=plan.states,
-              target_states=plan.target.states, target_accel=plan.target.accel,
-              delta_theta=plan.target.delta_theta, c=plan.target.c,
-              terminal_velocity=plan.target.terminal_velocity, knots=plan.knots,
-              cost=plan.cost, iterations=plan.iterations, reaches_capture=plan.reaches_capture)
+              target_states=target.states, target_accel=target.accel,
+              delta_theta=target.delta_theta, c=target.c,
+              terminal_velocity=target.terminal_velocity, base_c=target.base_c,
+              base_delta_theta=target.base_delta_theta,
+              aim_energy=np.nan if target.aim_energy is None else target.aim_energy,
+              knots=plan.knots, cost=plan.cost, iterations=plan.iterations,
+              reaches_capture=plan.reaches_capture, **banded)
 
 
 def load_plan(path: Path) -> Plan:
     """Read a plan."""
     d = read_npz(path)
+    band = None
+    if "band_values" in d:
+        ends = [None if np.isnan(v) else float(v) for v in d["band_ends"]]
+        band = ArrivalBand(str(d["band_parameter"]), tuple(d["band_values"].tolist()),
+                           tuple(d["band_caught"].tolist()), *ends)
+    aim = float(d["aim_energy"])
     target = Target(states=d["target_states"], accel=d["target_accel"],
                     delta_theta=float(d["delta_theta"]), c=float(d["c"]),
-                    terminal_velocity=float(d["terminal_velocity"]))
+                    terminal_velocity=float(d["terminal_velocity"]), base_c=float(d["base_c"]),
+                    base_delta_theta=float(d["base_delta_theta"]),
+                    aim_energy=None if np.isnan(aim) else aim, band=band)
     return Plan(kind=str(d["kind"]), accel=d["accel"], states=d["states"], target=target,
                 knots=d["knots"], cost=float(d["cost"]), iterations=int(d["iterations"]),
                 reaches_capture=bool(d["reaches_capture"]))

@@ -85,3 +85,25 @@ class TaskParameter(StrEnum):
     delta_theta = "delta_theta"
     terminal_velocity = "terminal_velocity"
     c = "c"
+
+
+class SearchUpdate(StrEnum):
+    """How a running task-level search moves (`stages.evaluate.updates`)."""
+
+    secant = "secant"
+    bisection = "bisection"
+
+
+class ArrivalTarget(StrEnum):
+    """Where the planned swing-up ends: the demonstrated transition, or the centre of the band
+    of arrivals the robot's own catch takes (`stages.execute.catch_model`)."""
+
+    demonstrated = "demonstrated"
+    catchable = "catchable"
+
+
+class ArrivalParameter(StrEnum):
+    """The task parameter whose values the catchable band is looked for along."""
+
+    c = "c"
+    delta_theta = "delta_theta"

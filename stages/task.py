@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from stages.vocabulary import THETA, THETA_DOT
+from stages.vocabulary import GRAVITY, THETA, THETA_DOT
 
 
 def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
@@ -21,6 +21,13 @@ def wrap_angle(theta: np.ndarray | float) -> np.ndarray | float:
 def height_fraction(theta: np.ndarray | float) -> np.ndarray | float:
     """Height of the pendulum tip as a fraction: 0 hanging, 0.5 horizontal, 1 upright."""
     return (1.0 + np.cos(theta)) / 2.0
+
+
+def arrival_energy(state: np.ndarray, length: float) -> float:
+    """The pendulum's energy as a height fraction, (1 + cos theta) / 2 + theta_dot^2 l / 4g:
+    0 hanging at rest, 1 upright at rest (the idealised pendulum of length `length`)."""
+    theta, theta_dot = float(state[THETA]), float(state[THETA_DOT])
+    return 0.5 * (1.0 + np.cos(theta)) + theta_dot * theta_dot * length / (4.0 * GRAVITY)
 
 
 def in_capture_region(

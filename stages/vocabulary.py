@@ -120,11 +120,33 @@ class TaskModel:
 
 
 @dataclass(frozen=True)
+class ArrivalBand:
+    """The arrivals the learner's model of its catch brings to balance along a family of
+    targets (the demonstration with one task parameter of §6.3 varied, `parameter`): the values
+    tried and which were caught, the longest run of caught values (`low`, `high`; None: none),
+    the arrival energies at its ends (`stages.task.arrival_energy`) and the value whose arrival
+    energy is midway between them (`centre`)."""
+
+    parameter: str
+    values: tuple[float, ...]
+    caught: tuple[bool, ...]
+    low: float | None
+    high: float | None
+    energy_low: float | None
+    energy_high: float | None
+    centre: float | None
+
+
+@dataclass(frozen=True)
 class Target:
     """The desired swing-up trajectory of the reward (Eq. 6) after task-level adjustments.
 
     `states` (N+1, 4) is what the plan tracks; `accel` (N,) the demonstrated hand accelerations
-    on the target's clock, the planner's starting point (`c` changes the horizon N).
+    on the target's clock, the planner's starting point (`c` changes the horizon N). The task
+    parameters are the whole adjustment; `base_c` and `base_delta_theta` the part of it the
+    planner chose before any search (the centre of the catchable `band`); `aim_energy` the
+    arrival energy at the end of the target without the search's adjustments, which a search
+    steers the realised arrival to (None: imitation).
     """
 
     states: np.ndarray
@@ -132,6 +154,10 @@ class Target:
     delta_theta: float
     c: float
     terminal_velocity: float = 0.0
+    base_c: float = 0.0
+    base_delta_theta: float = 0.0
+    aim_energy: float | None = None
+    band: ArrivalBand | None = None
 
 
 @dataclass(frozen=True)
@@ -207,6 +233,8 @@ class LearnerState:
     step: float = 0.0
     low: float | None = None  # largest value known to undershoot
     high: float | None = None  # smallest value known to overshoot
+    # The secant's trials of the searched parameter: (value, signed arrival miss) in order.
+    tried: list[list[float]] = field(default_factory=list)
     succeeded: bool = False
     last_plan: list[float] | None = None  # hand accelerations of the last planned trial
     history: list[dict] = field(default_factory=list)

@@ -15,11 +15,14 @@ from stages.vocabulary import Evaluation, LearnerState, Plan, Target, TaskModel,
 pytestmark = pytest.mark.numerics
 
 CAPTURE_ANGLE = 0.5
-DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_height_gain=0.02,
+DELTA_THETA = AdjustSettings("delta_theta", initial=0.5, step=0.2, min_step=0.0, slope=1.0,
+                             update="bisection", tolerance=0.01, min_height_gain=0.02,
                              min_parameter_change=0.01, min_plan_change=0.0, candidates={})
-C_SCALING = AdjustSettings("c", initial=0.3, step=0.15, min_height_gain=0.02,
+C_SCALING = AdjustSettings("c", initial=0.3, step=0.15, min_step=0.0, slope=1.0,
+                           update="bisection", tolerance=0.01, min_height_gain=0.02,
                            min_parameter_change=0.01, min_plan_change=0.02, candidates={})
-NONE = AdjustSettings("none", initial=0.0, step=0.0, min_height_gain=0.02,
+NONE = AdjustSettings("none", initial=0.0, step=0.0, min_step=0.0, slope=1.0,
+                      update="bisection", tolerance=0.01, min_height_gain=0.02,
                       min_parameter_change=0.01, min_plan_change=0.0, candidates={})
 # The paper's Table 1 (two-pump demonstration, parametric model): trial -> (alpha1, alpha2).
 TABLE_1 = {2: (0.0063, 0.5546), 3: (0.0082, 0.5631), 4: (0.0085, 0.5651), 5: (0.0083, 0.5680)}
@@ -234,14 +237,16 @@ def test_the_baseline_records_stalls_without_adjusting():
     assert not state.adjusting and state.delta_theta == 0.0 and state.c == 0.0
 
 
-TERMINAL_VELOCITY = AdjustSettings("terminal_velocity", initial=1.0, step=0.5,
+TERMINAL_VELOCITY = AdjustSettings("terminal_velocity", initial=1.0, step=0.5, min_step=0.0,
+                                   slope=1.0, update="bisection", tolerance=0.01,
                                    min_height_gain=0.02, min_parameter_change=0.01,
                                    min_plan_change=0.0, candidates={})
-AUTO = AdjustSettings("auto", initial=0.0, step=0.0, min_height_gain=0.02,
+AUTO = AdjustSettings("auto", initial=0.0, step=0.0, min_step=0.0, slope=1.0,
+                      update="bisection", tolerance=0.01, min_height_gain=0.02,
                       min_parameter_change=0.01, min_plan_change=0.0,
-                      candidates={"delta_theta": SearchSettings(0.5, 0.2),
-                                  "terminal_velocity": SearchSettings(1.0, 0.5),
-                                  "c": SearchSettings(0.3, 0.15)})
+                      candidates={"delta_theta": SearchSettings(0.5, 0.2, 0.1, 1.0),
+                                  "terminal_velocity": SearchSettings(1.0, 0.5, 0.25, 1.0),
+                                  "c": SearchSettings(0.3, 0.15, 0.05, 1.0)})
 
 
 def test_terminal_velocity_is_searched_like_delta_theta():

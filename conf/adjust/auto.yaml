@@ -8,7 +8,9 @@
 strategy: auto
 initial: 0.0  # not used: each candidate has its own search (below)
 step: 0.0
+min_step: 0.0
+slope: 1.0
 candidates:
-  delta_theta: {initial: 0.5, step: 0.2}  # rad
-  terminal_velocity: {initial: 3.0, step: 1.0}  # rad/s
-  c: {initial: 0.3, step: 0.15}
+  delta_theta: {initial: 0.5, step: 0.2, min_step: 0.1, slope: 0.3}  # rad
+  terminal_velocity: {initial: 3.0, step: 1.0, min_step: 0.5, slope: 0.05}  # rad/s
+  c: {initial: 0.3, step: 0.15, min_step: 0.05, slope: 1.0}

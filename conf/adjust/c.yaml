@@ -8,5 +8,11 @@
 # halves its way toward that floor, never onto it.
 strategy: c
 initial: 0.3  # the paper's c = 0.3 (below 0.5); its sign follows undershoot (+) or overshoot (-)
-step: 0.15  # halved each time the outcome flips between undershoot and overshoot
+step: 0.15  # bisection: halved each time the outcome flips between undershoot and overshoot
+# secant: the smallest move (initial is the largest); about the c that moves the realised
+# arrival energy across the catch's band
+min_step: 0.05
+# secant: the realised arrival energy's change per unit of c it assumes until two trials
+# measure one (the target's own end energy moves about a tenth of it: c paces the whole swing)
+slope: 1.0
 candidates: {}  # only adjust=auto chooses among candidates

@@ -2,4 +2,6 @@
 strategy: none
 initial: 0.0
 step: 0.0
+min_step: 0.0
+slope: 1.0
 candidates: {}  # only adjust=auto chooses among candidates

@@ -10,5 +10,7 @@ strategy: terminal_velocity
 initial: 3.0  # rad/s
 # About the width of that window: from a near miss the first step lands within reach of it,
 # or gives the overshoot the bisection needs.
-step: 1.0  # rad/s, halved each time the outcome flips between undershoot and overshoot
+step: 1.0  # rad/s, bisection: halved each time the outcome flips between undershoot and overshoot
+min_step: 0.5  # rad/s, secant: the smallest move (initial is the largest)
+slope: 0.05  # per rad/s, secant: the realised arrival energy's change it assumes at first
 candidates: {}  # only adjust=auto chooses among candidates

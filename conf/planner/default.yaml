@@ -45,3 +45,18 @@ support:
 # Trust region on the step from the last trial's hand motion (the demonstration's before the
 # first plan): weight on (u - u_last)^2 per frame, 0 off.
 step_weight: 0.0
+# Where the planned swing-up ends (beyond the paper). catchable: where the arrival energy is
+# midway across the band of arrivals the robot's own catch takes, as the learner knows it (its
+# fitted balance policy and servo, the estimator's pendulum, the capture region, the hand's
+# limits: stages/execute/catch_model.py), along the demonstration with `parameter` (c or
+# delta_theta) from `low` to `high` in steps of `step`; a search's value adds to it. The
+# demonstrated transition lies at the top of that band, so a plan the model predicts exactly
+# arrives too fast to be caught (docs/models.md). demonstrated: the demonstrated transition, as
+# in the paper.
+arrival:
+  target: catchable
+  parameter: c
+  low: -0.45
+  high: 0.3
+  step: 0.05
+  wait_s: 1.5  # s after the plan's end the pendulum may take to enter the capture region

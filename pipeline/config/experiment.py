@@ -17,12 +17,15 @@ from typing import Any
 from stages.bounds import NON_NEGATIVE, POSITIVE, SHARE, Bound, at_least, bounded
 from stages.options import (
     AngleAt,
+    ArrivalParameter,
+    ArrivalTarget,
     BandwidthRule,
     FoldSplit,
     LocalForm,
     LwrInput,
     ModelHand,
     ModelKind,
+    SearchUpdate,
     Strategy,
     TaskParameter,
     TrialSmoother,
@@ -156,6 +159,20 @@ class SupportConfig:
 
 
 @dataclass
+class ArrivalConfig:
+    """Where the planned swing-up ends (`stages.execute.catch_model`): the target, the task
+    parameter and its values the catchable band is looked for along, and how long a pendulum
+    may take to enter the capture region."""
+
+    target: ArrivalTarget
+    parameter: ArrivalParameter
+    low: float
+    high: float
+    step: float = field(metadata=POSITIVE)
+    wait_s: float = field(metadata=POSITIVE)
+
+
+@dataclass
 class PlannerConfig:
     """The swing-up planner (§6.1): spline knots, Eq. 6 weights, the hand's limits."""
 
@@ -170,6 +187,7 @@ class PlannerConfig:
     max_iterations: int = field(metadata=at_least(1))
     support: SupportConfig
     step_weight: float = field(metadata=NON_NEGATIVE)
+    arrival: ArrivalConfig
 
 
 @dataclass
@@ -183,10 +201,12 @@ class StallConfig:
 
 @dataclass
 class SearchConfig:
-    """A binary search's first value and step."""
+    """A search's first value and step (bisection), its largest and smallest move (secant)."""
 
     initial: float = field(metadata=NON_NEGATIVE)
     step: float = field(metadata=NON_NEGATIVE)
+    min_step: float = field(metadata=NON_NEGATIVE)
+    slope: float = field(metadata=POSITIVE)  # the secant's, until two trials measure one
 
 
 @dataclass
@@ -194,8 +214,12 @@ class AdjustConfig:
     """Direct task-level learning (§6.3): the searched parameter, its search, the stall rule."""
 
     strategy: Strategy
+    update: SearchUpdate
     initial: float = field(metadata=NON_NEGATIVE)
     step: float = field(metadata=NON_NEGATIVE)
+    min_step: float = field(metadata=NON_NEGATIVE)
+    slope: float = field(metadata=POSITIVE)  # the secant's, until two trials measure one
+    tolerance: float = field(metadata=NON_NEGATIVE)  # the secant's, in arrival energy
     candidates: dict[TaskParameter, SearchConfig]  # adjust=auto's
     stall: StallConfig
 

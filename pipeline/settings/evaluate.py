@@ -20,9 +20,10 @@ def adjust(config: Config) -> AdjustSettings:
     """The direct task-level learning settings."""
     a = config.adjust
     return AdjustSettings(
-        strategy=plain(a.strategy), initial=a.initial, step=a.step,
+        strategy=plain(a.strategy), initial=a.initial, step=a.step, min_step=a.min_step,
+        slope=a.slope, update=plain(a.update), tolerance=a.tolerance,
         min_height_gain=a.stall.min_height_gain,
         min_parameter_change=a.stall.min_parameter_change,
         min_plan_change=a.stall.min_plan_change,
-        candidates={plain(name): SearchSettings(c.initial, c.step)
+        candidates={plain(name): SearchSettings(c.initial, c.step, c.min_step, c.slope)
                     for name, c in a.candidates.items()})

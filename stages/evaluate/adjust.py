@@ -8,10 +8,14 @@ from dataclasses import dataclass, field
 
 @dataclass(frozen=True)
 class SearchSettings:
-    """Where the binary search on one task parameter starts (+-initial) and its first step."""
+    """One task parameter's search: bisection's first value (+-initial) and step; the
+    secant's largest (initial) and smallest (min_step) move per trial, and the slope it
+    assumes until two trials measure one (realised arrival energy per unit of the value)."""
 
     initial: float
     step: float
+    min_step: float
+    slope: float
 
 
 @dataclass(frozen=True)
@@ -20,12 +24,18 @@ class AdjustSettings:
 
     `strategy` is none, auto or the LearnerState field searched (one of TASK_PARAMETERS);
     `candidates` are auto's parameters with their searches (whose first move is also what
-    `stages.evaluate.choice` measures the effect of).
+    `stages.evaluate.choice` measures the effect of). `update` is how a running search moves
+    (`stages.evaluate.updates`: "bisection" or "secant"); `tolerance` the arrival-energy miss
+    below which the secant moves by its smallest step.
     """
 
     strategy: str
     initial: float
     step: float
+    min_step: float
+    slope: float
+    update: str
+    tolerance: float
     min_height_gain: float
     min_parameter_change: float
     min_plan_change: float
@@ -35,7 +45,7 @@ class AdjustSettings:
         """The search settings of task parameter `name`."""
         if self.strategy == "auto":
             return self.candidates[name]
-        return SearchSettings(self.initial, self.step)
+        return SearchSettings(self.initial, self.step, self.min_step, self.slope)
 
 
 @dataclass(frozen=True)

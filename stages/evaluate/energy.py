@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 
 from stages.evaluate.evaluation import went_over_the_top
-from stages.task import wrap_angle
-from stages.vocabulary import GRAVITY, Evaluation, TrialRecord
+from stages.task import arrival_energy, wrap_angle
+from stages.vocabulary import GRAVITY, Evaluation, Plan, TrialRecord
 
 
 def excess_energy_at_switch(record: TrialRecord, pendulum_length: float) -> float:
@@ -46,3 +46,13 @@ def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle:
     if pendulum_length is not None and took_over and not evaluation.success:
         return -1.0 if excess_energy_at_switch(record, pendulum_length) > 0 else 1.0
     return 1.0
+
+
+def arrival_miss(plan: Plan, record: TrialRecord, pendulum_length: float | None) -> float | None:
+    """How far the pendulum's energy at the plan's end, as the learner estimated it, missed the
+    target's aim (`Target.aim_energy`): + too much. None for the imitation or without an aim."""
+    aim = plan.target.aim_energy
+    if plan.kind != "planned" or aim is None or pendulum_length is None:
+        return None
+    end = plan.states.shape[0] - 1
+    return arrival_energy(record.estimated[end], pendulum_length) - aim

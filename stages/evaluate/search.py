@@ -5,8 +5,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 from stages.evaluate.adjust import AdjustSettings, Chooser
-from stages.evaluate.energy import energy_direction
+from stages.evaluate.energy import arrival_miss, energy_direction
 from stages.evaluate.stall import plan_change, stall_reasons
+from stages.evaluate.updates import Bisection, SecantSettings, bisection, secant, signed_miss
 from stages.vocabulary import (
     SLOWEST_C,
     Evaluation,
@@ -19,6 +20,13 @@ from stages.vocabulary import (
 
 # The values a searched task parameter cannot reach: c at or below SLOWEST_C has no pace.
 SEARCH_FLOOR = {"c": SLOWEST_C}
+
+
+def search_floor(name: str, plan: Plan) -> float | None:
+    """The value task parameter `name` must stay above (None: none): for c, the pace's floor
+    less the share of the pace the planner chose (`Target.base_c`)."""
+    floor = SEARCH_FLOOR.get(name)
+    return None if floor is None else floor - plan.target.base_c
 
 
 def next_learner_state(
@@ -37,10 +45,15 @@ def next_learner_state(
 
     The searched task parameter is the LearnerState field named by the strategy (`delta_theta`,
     `terminal_velocity` or `c`), or for `auto` the one `chooser` picks when the search starts.
-    It starts at +-`initial` once learning stalls (+ after an undershoot: more energy), steps
-    by `step` in the direction the outcome asks for until one value is known to undershoot and
-    another to overshoot, then bisects between them.
+    Once learning stalls it starts (+ after an undershoot: more energy) and moves as
+    `adjust.update` says (`stages.evaluate.updates`): bisection starts at +-`initial` and steps
+    by `step` until one value is known to undershoot and another to overshoot, then bisects;
+    the secant sizes every move by the realised minus the aimed energy of the pendulum at the
+    plan's end as the learner sees it (`arrival_miss`; bisection where there is none). The
+    searched c adds to the pace the planner chose (`Target.base_c`), which the whole pace's
+    floor then bounds.
     """
+    missed = arrival_miss(plan, record, pendulum_length)
     entry = {
         "trial": trial, "kind": plan.kind, "success": evaluation.success,
         "outcome": evaluation.outcome, "max_height": evaluation.max_height,
@@ -48,6 +61,7 @@ def next_learner_state(
         "plan_change": plan_change(plan, state.last_plan),
         **task_parameters(state), "searched": state.searched,
         "stalled": False, "stall_reasons": [],
+        "arrival_miss": missed,
     }
     history = [*state.history, entry]
     if plan.kind == "planned":
@@ -74,21 +88,27 @@ def next_learner_state(
         search = adjust.search(name)
         value = getattr(state, name)
         low, high = (value, None) if direction > 0 else (None, value)
-        return replace(state, adjusting=True, searched=name, step=search.step, low=low,
-                       high=high, history=history, **{name: direction * search.initial})
-    name = state.searched
-    value = getattr(state, name)
-    low, high = state.low, state.high
-    if direction > 0:
-        low = value if low is None else max(low, value)
+        state = replace(state, adjusting=True, searched=name, step=search.step, low=low,
+                        high=high, history=history)
+        if adjust.update == "bisection" or missed is None:
+            first = direction * search.initial
+            floor = search_floor(name, plan)
+            if floor is not None and first <= floor:
+                first = 0.5 * (value + floor)  # halfway to the floor, never past it
+            return replace(state, **{name: first})
     else:
-        high = value if high is None else min(high, value)
-    if low is not None and high is not None:
-        value, step = 0.5 * (low + high), 0.5 * (high - low)
-    else:
-        value, step = value + direction * state.step, state.step
-        floor = SEARCH_FLOOR.get(name)
-        if floor is not None and value <= floor:
-            value = 0.5 * (getattr(state, name) + floor)  # halfway to the floor, never past it
-    return replace(state, step=float(step), low=low, high=high, history=history,
-                   **{name: float(value)})
+        name = state.searched
+        value = getattr(state, name)
+        state = replace(state, history=history)
+    floor = search_floor(name, plan)
+    if adjust.update == "bisection" or missed is None:
+        moved = bisection(Bisection(value, state.step, state.low, state.high), direction, floor)
+        return replace(state, step=float(moved.step), low=moved.low, high=moved.high,
+                       **{name: float(moved.value)})
+    search = adjust.search(name)
+    limits = SecantSettings(max_step=search.initial, min_step=search.min_step,
+                            tolerance=adjust.tolerance, slope=search.slope)
+    points = [*map(tuple, state.tried), (value, signed_miss(missed, direction,
+                                                            adjust.tolerance))]
+    following = secant(points, direction, limits, floor)
+    return replace(state, tried=[list(p) for p in points], **{name: float(following)})

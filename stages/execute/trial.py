@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from stages.execute.balance_law import balance_command, balance_gain_at, park_command
 from stages.execute.envelope import braking_envelope
 from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
 from stages.execute.servos import MassServo, ModelServo
@@ -15,10 +16,6 @@ from stages.execute.world import World, build_world, pendulum_length
 from stages.robot import DisturbanceSettings, RobotSettings
 from stages.task import in_capture_region
 from stages.vocabulary import FRAME_DT, BalancePolicy, TrialRecord
-
-# After the open-loop motion, if the balance controller has not taken over, the hand is
-# brought to rest at the centre by a critically damped reference (rad/s).
-PARK_BANDWIDTH = 4.0
 
 
 def kick_schedule(disturbance: DisturbanceSettings, first_step: int, timestep: float,
@@ -99,8 +96,6 @@ def execute(
     # (numpy, several microseconds) runs only near upright: |wrap(theta)| < angle needs
     # cos(theta) > cos(angle) (with a margin for rounding at the boundary).
     near_upright = math.cos(settings.capture_angle) - 1e-9
-    gain = balance.gain if balance is not None else None
-    lqr_gain = -gain[:4] if gain is not None else None  # Eq. 5's u = -K x
     # A frame's bookkeeping in plain floats and lists, made arrays after the trial (the same
     # numbers as world.state()): numpy's per-element calls cost more than the arithmetic.
     true_states, measured, at_limit, times = [], [], [], t.tolist()
@@ -122,23 +117,14 @@ def execute(
             switch = k
             kicks = kick_schedule(robot.disturbance, k * world.substeps, world.timestep, sign)
         if switch >= 0:
-            if balance.hold_gain is not None and k - switch == balance.hold_after_frames:
-                # The catch is over: the policy's gain for holding the pendulum from here on.
-                gain = balance.hold_gain
-                lqr_gain = -gain[:4]
-            state = estimated[k].copy()
-            # wrap_angle in plain floats (the same arithmetic as numpy's remainder).
-            state[0] = (float(state[0]) + math.pi) % (2 * math.pi) - math.pi
-            u = float(lqr_gain @ state)
-            if gain.size == 7:  # designed for the servo: its recent accelerations
-                past = (hand_accel[k - 1] if k else 0.0, hand_accel[k - 2] if k > 1 else 0.0,
-                        commands.values[k - 1] if k else 0.0)
-                u -= float(gain[4:] @ np.array(past))
+            past = (hand_accel[k - 1] if k else 0.0, hand_accel[k - 2] if k > 1 else 0.0,
+                    commands.values[k - 1] if k else 0.0)
+            u = balance_command(balance_gain_at(balance, k - switch), estimated[k], past)
             mode[k] = 1
         elif k < n_open:
             u = open_loop[k]
         else:
-            u = -PARK_BANDWIDTH**2 * servo.position - 2 * PARK_BANDWIDTH * servo.velocity
+            u = park_command(servo.position, servo.velocity)
         lowest, highest = braking_envelope(servo.position, servo.velocity, world.workspace,
                                            accel_limit)
         u = min(max(float(u), lowest), highest)

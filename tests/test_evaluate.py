@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -302,3 +304,59 @@ def test_auto_without_a_chooser_is_an_error():
     state = step(after_imitation(), 2, "undershoot", 0.8, adjust=AUTO)
     with pytest.raises(ValueError, match="chooser"):
         step(state, 3, "undershoot", 0.8, adjust=AUTO)
+
+
+SECANT = dataclasses.replace(C_SCALING, update="secant", min_step=0.05, slope=1.0)
+LENGTH = 0.29
+
+
+def aimed_plan(aim: float, base_c: float = 0.0) -> Plan:
+    """A planned trial whose target aims at arrival energy `aim` (its last frame, 40)."""
+    plan = a_plan()
+    return dataclasses.replace(plan, target=dataclasses.replace(plan.target, aim_energy=aim,
+                                                                base_c=base_c))
+
+
+def arriving(energy: float, outcome: str) -> TrialRecord:
+    """A trial whose estimated state at the plan's end (frame 40) has this arrival energy,
+    going over the top (overshoot) or falling back."""
+    trace = OVERSHOOT if outcome == "overshoot" else UNDERSHOOT
+    estimated = trace.estimated.copy()
+    theta = -0.5
+    estimated[40] = (theta, np.sqrt((energy - 0.5 * (1 + np.cos(theta))) * 4 * 9.81 / LENGTH),
+                     0.0, 0.0)
+    return dataclasses.replace(trace, estimated=estimated)
+
+
+def secant_step(state: LearnerState, trial: int, outcome: str, energy: float,
+                plan: Plan) -> LearnerState:
+    """Evaluate planned trial `trial` under the secant search."""
+    model = TaskModel(kind="nonparametric", alpha1=None, alpha2=None, n_frames=50 * trial)
+    return next_learner_state(state, trial, plan, model, arriving(energy, outcome),
+                              evaluation(outcome, 1.0 if outcome == "overshoot" else 0.9),
+                              SECANT, CAPTURE_ANGLE, pendulum_length=LENGTH)
+
+
+def test_the_secant_moves_by_the_arrival_miss_once_learning_stalls():
+    """Over by 0.12 twice (a stall): c moves by 0.12 at the assumed slope of 1; then a trial
+    short by 0.04 brings it back by the secant between the two, inside their gap."""
+    plan = aimed_plan(1.0)
+    state = secant_step(after_imitation(), 2, "overshoot", 1.12, plan)
+    assert not state.adjusting and state.history[-1]["arrival_miss"] == pytest.approx(0.12)
+    state = secant_step(state, 3, "overshoot", 1.12, plan)
+    assert state.adjusting and state.c == pytest.approx(-0.12)
+    state = secant_step(state, 4, "undershoot", 0.96, plan)
+    # the secant through (0, +0.12) and (-0.12, -0.04): the root at -0.09
+    assert state.c == pytest.approx(-0.09)
+    assert [p[0] for p in state.tried] == pytest.approx([0.0, -0.12])
+
+
+def test_the_secant_keeps_the_whole_pace_above_its_floor():
+    """The planner's own pace (base_c -0.3) counts towards c's floor of -1/2: the searched c
+    approaches -0.2 halfway, never reaches it."""
+    plan = aimed_plan(1.0, base_c=-0.3)
+    state = secant_step(after_imitation(), 2, "overshoot", 1.5, plan)
+    state = secant_step(state, 3, "overshoot", 1.5, plan)
+    assert state.c == pytest.approx(-0.1)  # halfway to -0.2 (max_step 0.3 would pass it)
+    state = secant_step(state, 4, "overshoot", 1.5, plan)
+    assert state.c == pytest.approx(-0.15)

@@ -11,6 +11,8 @@ from pipeline.config import Config
 from pipeline.project import code_digest
 from pipeline.steps import layout
 from pipeline.steps.skip import trials_that_ran
+from stages.task import arrival_energy
+from stages.vocabulary import Plan
 
 
 def trial_summary(job: Path, k: int) -> dict:
@@ -34,7 +36,26 @@ def trial_summary(job: Path, k: int) -> dict:
         "balanced_s": evaluation["balanced_s"],
         **learner_entry(job, k),
         "plan_reaches_capture": the_plan.reaches_capture,
+        **arrival_entry(job, k, the_plan),
     }
+
+
+def arrival_entry(job: Path, k: int, plan: Plan) -> dict:
+    """Trial k's arrival: the catchable band its target was chosen from (the task parameter,
+    the band's ends and their arrival energies, its centre; None where the plan ended at the
+    demonstrated transition, or for the imitation), the target's aim, and the arrival energy
+    the plan predicted and the learner then estimated at the plan's end."""
+    length = io.load_estimator_length(Path(job) / layout.model(k))
+    record = io.load_record(Path(job) / layout.record(k))
+    end = plan.states.shape[0] - 1
+    band = plan.target.band
+    fields = ("low", "high", "energy_low", "energy_high", "centre")
+    return {"band_parameter": None if band is None else band.parameter,
+            **{f"band_{name}": None if band is None else getattr(band, name) for name in fields},
+            "base_c": plan.target.base_c, "base_delta_theta": plan.target.base_delta_theta,
+            "aim_energy": plan.target.aim_energy,
+            "planned_energy": arrival_energy(plan.states[end], length),
+            "arrival_energy": arrival_energy(record.estimated[end], length)}
 
 
 def learner_entry(job: Path, k: int) -> dict:
@@ -48,6 +69,7 @@ def learner_entry(job: Path, k: int) -> dict:
             "stall_reasons": ",".join(entry.get("stall_reasons", [])),
             "plan_change": entry.get("plan_change"),
             "searched": entry.get("searched"), "chosen": choice.get("parameter"),
+            "arrival_miss": entry.get("arrival_miss"),
             **{f"choice_score_{name}": score
                for name, score in (choice.get("scores") or {}).items()}}
 

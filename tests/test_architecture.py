@@ -14,9 +14,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from pipeline.dvcfile import dvc_yaml, module_file
+from pipeline.dvc_stages import UNROLLED_TRIALS
+from pipeline.dvcfile import dvc_files, module_file
 from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
-from pipeline.steps.sequence import STEPS
+from pipeline.steps.sequence import STEPS, TRIAL_STEPS
 
 PACKAGES = ("pipeline", "stages")
 LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
@@ -98,9 +99,23 @@ def test_no_private_name_is_used_outside_its_module():
     assert not uses, uses
 
 
-def test_dvc_yaml_is_the_one_the_step_sequence_writes():
-    assert (PROJECT_ROOT / "dvc.yaml").read_text() == dvc_yaml(), \
-        "dvc.yaml is stale: run `make params` (python -m pipeline.dvcfile)"
+def _committed_dvc_files() -> set[Path]:
+    """The dvc.yaml files git holds (or would add), relative to the project root."""
+    listed = subprocess.run(["git", "ls-files", "-co", "--exclude-standard", "--", "dvc.yaml",
+                             "*/dvc.yaml"], cwd=PROJECT_ROOT, capture_output=True, text=True,
+                            check=True).stdout.split()
+    return {Path(name) for name in listed}
+
+
+def test_the_dvc_yaml_files_are_the_ones_the_step_sequence_writes():
+    """The root dvc.yaml and each trial step's, as `python -m pipeline.dvcfile` writes them,
+    and no other: a stage folder of a trial or step that no longer exists would still run."""
+    files = dvc_files()
+    stale = [p.as_posix() for p, text in files.items()
+             if not (PROJECT_ROOT / p).is_file() or (PROJECT_ROOT / p).read_text() != text]
+    assert not stale, f"stale, run `make params` (python -m pipeline.dvcfile): {stale}"
+    assert _committed_dvc_files() == set(files)
+    assert len(files) == 1 + len(TRIAL_STEPS) * UNROLLED_TRIALS
 
 
 # Imports a stage's entry point and its step's module, as the stage's process does, then every
@@ -135,9 +150,25 @@ print(json.dumps(sorted(p.relative_to(root).as_posix() for p in project_files())
 
 
 def _stages() -> list[tuple[str, dict]]:
-    """dvc.yaml's stages, a trial stage's template for its trials."""
-    stages = yaml.safe_load((PROJECT_ROOT / "dvc.yaml").read_text())["stages"]
-    return [(name, body.get("do", body)) for name, body in stages.items()]
+    """Every stage of the dvc.yaml files, by the name DVC gives it (`fit@1` for a one-item
+    foreach over trial 1)."""
+    found = []
+    for path in sorted(_committed_dvc_files()):
+        for name, body in yaml.safe_load((PROJECT_ROOT / path).read_text())["stages"].items():
+            items = body.get("foreach", [None])
+            found += [(name if item is None else f"{name}@{item}", body.get("do", body))
+                      for item in items]
+    return found
+
+
+def _step_stages() -> dict[str, list[dict]]:
+    """The stages of each step (a trial step's of every trial), by the step's name."""
+    by_step: dict[str, list[dict]] = {}
+    for _, stage in _stages():
+        words = stage["cmd"].split()
+        if words[words.index("-m") + 1] != "pipeline.dvc_report":
+            by_step.setdefault(words[words.index("-m") + 2], []).append(stage)
+    return by_step
 
 
 def _code_deps(stage: dict) -> set[str]:
@@ -145,19 +176,25 @@ def _code_deps(stage: dict) -> set[str]:
     return {dep for dep in stage["deps"] if dep.split("/")[0] in PACKAGES}
 
 
-@pytest.mark.parametrize(("name", "stage"), [s for s in _stages() if s[0] != "report"],
-                         ids=[n for n, _ in _stages() if n != "report"])
-def test_a_stage_depends_on_exactly_the_modules_its_process_imports(name, stage):
-    """A step's stage lists as deps every project module its process imports (its entry
+def test_every_step_has_its_stages():
+    """A stage per job step, and per trial step one for each unrolled trial."""
+    counts = {name: len(stages) for name, stages in _step_stages().items()}
+    assert counts == {name: UNROLLED_TRIALS if step.trial else 1 for name, step in STEPS.items()}
+
+
+@pytest.mark.parametrize("name", list(STEPS))
+def test_a_stage_depends_on_exactly_the_modules_its_process_imports(name):
+    """Each stage of a step lists as deps every project module its process imports (its entry
     point, its step's module, what they import, at the top or in a function) and no other
     file, and no folder: a new import cannot slip past DVC, and a change to another step's
-    code leaves the stage up to date."""
-    words = stage["cmd"].split()
-    entry = words[words.index("-m") + 1]
-    modules = [entry, STEPS[words[words.index("-m") + 2]].module]
+    code leaves the stage up to date. A trial step's stages run the same code."""
+    stages = _step_stages()[name]
+    words = stages[0]["cmd"].split()
+    modules = [words[words.index("-m") + 1], STEPS[name].module]
     done = subprocess.run([sys.executable, "-c", IMPORTED, *modules], cwd=PROJECT_ROOT,
                           capture_output=True, text=True, timeout=300, check=True)
-    assert _code_deps(stage) == set(json.loads(done.stdout))
+    imported = set(json.loads(done.stdout))
+    assert [_code_deps(stage) for stage in stages] == [imported] * len(stages)
 
 
 def test_the_report_depends_on_the_code_its_summary_digests():

@@ -158,9 +158,11 @@ def test_a_change_to_the_planner_re_runs_only_the_stages_that_import_it(started)
     env = {**os.environ, "DVC_NO_ANALYTICS": "1"}
 
     def changed() -> set[str]:
+        """The stages `dvc status` finds changed, by name (a trial stage's without its file,
+        `outputs/trials/1/plan/dvc.yaml:plan@1`)."""
         done = subprocess.run([dvc, "status", "--json"], cwd=copy, capture_output=True,
                               text=True, env=env, check=True)
-        return set(json.loads(done.stdout))
+        return {name.rpartition(":")[2] for name in json.loads(done.stdout)}
 
     try:
         solver.write_text(original + "# touched\n")

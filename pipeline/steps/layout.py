@@ -11,6 +11,7 @@ a DVC stage that skips a trial reads and writes through it and loads nothing els
     trials/0/learner.json, trials/0/database.npz  the state before trial 1
     trials/K/model.json, plan.npz, record.npz, evaluation.json, learner.json, database.npz
     trials/K/trial.png, trials/K/trial.rrd        a trial's figure and recording
+    trials/K/STEP/dvc.yaml, dvc.lock              `dvc repro`'s stage of trial K's step
     summary.json, metrics.json, timings.json, figures/learning.png, plots/*.csv, report/,
     swingup.rrd                                   the job's results
 """
@@ -59,6 +60,12 @@ learner = _in_trial("learner.json")  # the learner state after trial k
 database = _in_trial("database.npz")  # the training rows of trials 1..k
 trial_figure = _in_trial("trial.png")
 trial_recording = _in_trial("trial.rrd")
+
+
+def dvc_stage(step: str, k: Trial) -> str:
+    """The folder of trial k's DVC stage of a step, its dvc.yaml and dvc.lock (`dvc repro`'s
+    job folder only: `pipeline.dvcfile`)."""
+    return f"{trial(k)}/{step}"
 
 
 def plot(name: str) -> str:

@@ -136,10 +136,21 @@ planner:
     weight: 100.0
     min_relative: 0.5
   step_weight: 0.0
+  arrival:
+    target: catchable
+    parameter: c
+    low: -0.45
+    high: 0.3
+    step: 0.05
+    wait_s: 1.5
 adjust:
   strategy: delta_theta
+  update: secant
   initial: 0.5
   step: 0.2
+  min_step: 0.1
+  slope: 0.3
+  tolerance: 0.01
   candidates: {}
   stall:
     min_height_gain: 0.02

@@ -36,7 +36,7 @@ robot:
     calibrate_tolerance: 0.05
     damping_per_s: 0.0
     friction_rad_s2: 0.0
-    calibrate_losses: false
+    calibrate_losses: true
     losses_window_frames: 30
     accel_noise: 4.0
     angular_accel_noise: 4.0

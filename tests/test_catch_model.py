@@ -65,7 +65,9 @@ def test_the_demonstrated_transition_lies_above_the_bands_middle(trial_2):
     band = inputs.band
     assert band.parameter == "c" and band.low < band.centre < 0.0 <= band.high
     centre = inputs.target({"delta_theta": 0.0, "c": 0.0, "terminal_velocity": 0.0})
-    assert centre.c == band.centre and centre.aim_energy < 1.01
+    assert centre.c == band.centre
+    middle = 0.5 * (band.energy_low + band.energy_high)
+    assert centre.aim_energy == pytest.approx(middle, abs=0.01)  # linear between the family's
     demonstrated = arrival_energy(inputs.demo.states[inputs.demo.transition], inputs.length)
     assert band.energy_low < centre.aim_energy < demonstrated <= band.energy_high
 

@@ -103,6 +103,23 @@ def test_report_of_one_job_is_in_plain_words_and_world_readable(tmp_path):
         assert stat.S_IMODE(path.stat().st_mode) == expected, path
 
 
+def test_the_report_states_each_trials_band_aim_and_arrival(tmp_path):
+    """A planned trial's catchable band, target and energies are a row of the transition
+    target's table, and every aimed trial a dot of its figure; the imitation is not."""
+    summary = _summary(0, 3, 3, [])
+    for t, arrived in zip(summary["trials"][1:], (0.83, 0.98), strict=True):
+        t.update(band_parameter="c", band_low=-0.45, band_high=0.1, band_energy_low=0.975,
+                 band_energy_high=1.032, band_centre=-0.2, aim_energy=1.004,
+                 planned_energy=1.007, arrival_energy=arrived, c=-0.2)
+    out = report.write_report([report.Job(summary, None)], tmp_path / "report", "test",
+                              stamped=False)
+    text = out.read_text()
+    assert "## The transition target" in text and "![Arrived" in text
+    assert "| 2 | c -0.45..+0.10 (e 0.975-1.032) | -0.200 | 0.000 | 1.004 | 1.007 | 0.830 |" in text
+    assert "| 1 | c" not in text and "| 1 | demonstrated" not in text
+    assert (out.parent / "arrivals.png").stat().st_size > 10_000
+
+
 def _report_cli(*args: str) -> subprocess.CompletedProcess:
     """`python -m pipeline.report ARGS` from the project root."""
     return subprocess.run([sys.executable, "-m", "pipeline.report", *args], capture_output=True,

@@ -53,13 +53,10 @@ estimator:
   # upright (docs/models.md, "The estimator's bias").
   damping_per_s: 0.0
   friction_rad_s2: 0.0
-  # Beyond the paper, off by default: from trial 2 on, fit both to the robot's trials (Eq. 1
-  # with a dry-friction term, u the hand signal below, over each whole trial;
-  # `stages.fit.fit_losses`) in place of the values above, which makes the estimate unbiased.
-  # Off because today's catch relies on the idealised filter's high reading (the LQR designed
-  # on Eq. 3 as fitted to the balancing data has weak hand gains): unbiased, more catches run
-  # the hand into the workspace limit. On with a catch that holds without it.
-  calibrate_losses: false
+  # Beyond the paper: from trial 2 on, fit both to the robot's trials (Eq. 1 with a
+  # dry-friction term, u the hand signal below, over each whole trial; `stages.fit.fit_losses`)
+  # in place of the values above, which makes the estimate near upright unbiased.
+  calibrate_losses: true
   # The fit's window sums (frames): the friction's share of one frame's velocity change is
   # below the smoothed velocities' noise, and 6-frame windows (Eq. 1's) scatter it by 2-3 times
   # its value; 30 frames tell it apart from the damping on one trial.

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from pipeline import atomic
 from pipeline.project import project_commit
+from pipeline.report.arrivals import arrival_figure, arrival_tables
 from pipeline.report.claims import claims_table
 from pipeline.report.configurations import Configuration, group
 from pipeline.report.figures import learning_figures, success_figure
@@ -60,6 +61,17 @@ def _write_contents(configurations: list[Configuration], folder: Path, source: s
         parts.append("The paper's Table 1 is one run (parametric, two-pump, Δθ search from "
                      "trial 4, success on trial 5); ours is the job of the median seed.")
         parts += tables
+    arrivals = arrival_tables(configurations)
+    if arrivals:
+        parts.append("## The transition target: where each trial aimed, where it arrived")
+        parts.append("Each planned trial aims at a target inside the band of arrivals its own "
+                     "catch model brings to balance (`planner.arrival`): the band of the task "
+                     "parameter and its arrival energies (normalised: 1 upright at rest), the "
+                     "target's c and Δθ, the energy aimed at, the arrival the plan predicts "
+                     "on the learned model and the one the learner then estimated.")
+        if arrival_figure(configurations, folder / "arrivals.png"):
+            parts.append("![Arrived against planned energy, and per trial](arrivals.png)")
+        parts += arrivals
     choices = choice_tables(configurations)
     if choices:
         parts.append("## adjust=auto: the task parameter chosen")

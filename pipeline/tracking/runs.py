@@ -135,7 +135,8 @@ def _trial_tags(trial: dict, tags: dict[str, str]) -> dict[str, str]:
     return nonempty({**{key: tags[key] for key in CHOICE_TAGS},
                      "outcome": trial["outcome"], "kind": trial["kind"],
                      "trial": trial["trial"], "stall_reasons": trial.get("stall_reasons"),
-                     "searched": trial.get("searched"), "chosen": trial.get("chosen")})
+                     "searched": trial.get("searched"), "chosen": trial.get("chosen"),
+                     "band_parameter": trial.get("band_parameter")})
 
 
 def log_job(summary: dict, job: Path, uri: str, experiment: str, rrd: Path | None,

@@ -10,11 +10,11 @@ from the project root (`wdir`); a one-item `foreach` over K names it `<step>@K`.
 at the root runs them all, since the report depends on every trial's files.
 
 A stage's `deps` are the files its step reads and the project modules its entry point imports,
-found by reading their imports (`code_deps`), so they cannot drift from the code: a package
-folder where the stage imports every file in it, else the files. Its `params` are the config
-keys the step reads. The user's files params.yaml names (`demo.path`, `demo.balance_path`,
-`demo.video.path`) are deps of `demonstrate`: after setting one, `make params` writes them in.
-A test keeps the committed files equal to what this writes.
+found by reading their imports (`code_deps`), so they cannot drift from the code: module
+files, never a package folder. Its `params` are the config keys the step reads. The user's
+files params.yaml names (`demo.path`, `demo.balance_path`, `demo.video.path`) are deps of
+`demonstrate`: after setting one, `make params` writes them in. A test keeps the committed
+files equal to what this writes.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Where a job's files live: the one module that spells a job folder's paths.
 
 A path is relative to the job folder (`outputs/` for `dvc repro`, Hydra's job folder for a
-run). A trial's paths take its number, or a placeholder for one (dvc.yaml's `${key}`), so the
-step declarations and dvc.yaml are written from these functions too. Standard library only:
+run). A trial's paths take its number, or a glob's `*` for any trial, so the step declarations
+and the dvc.yaml files are written from these functions too. Standard library only:
 a DVC stage that skips a trial reads and writes through it and loads nothing else.
 
     demo/demonstration.csv, demo/balancing.csv   the recorded demonstrations (synthetic ones)
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-Trial = int | str  # a trial's number, or a placeholder for it
+Trial = int | str  # a trial's number, or a glob pattern for one
 
 DEMO = "demo"
 DEMO_SWING_UP = "demo/demonstration.csv"

@@ -1,5 +1,5 @@
 """The steps of a job in their order, declared once: the in-process loop (`pipeline.steps.loop`)
-and dvc.yaml (`pipeline.dvcfile`) follow it.
+and the dvc.yaml files (`pipeline.dvcfile`) follow it.
 
 A job is `demonstrate`, `ingest`, then per trial `fit -> plan -> execute -> evaluate` until a
 trial succeeds or `trials.max` is reached (§6). Each step is the function of its name in its
@@ -30,10 +30,10 @@ TRIALS = "trials.max"
 class Step:
     """One step: its name (its function's and module's), what it reads and writes, its params.
 
-    A trial step's `reads(k, prev)` and `writes(k)` take trial k and the one before (numbers,
-    or dvc.yaml's placeholders); `earlier` is a file it reads of every trial before k (fit:
-    their records); `carries` are the written files that hold the learner's state, which a
-    trial that does not run takes from the trial before. A job step's take no trial.
+    A trial step's `reads(k, prev)` and `writes(k)` take trial k and the one before; `earlier`
+    is a file it reads of every trial before k (fit: their records); `carries` are the written
+    files that hold the learner's state, which a trial that does not run takes from the trial
+    before. A job step's take no trial.
     """
 
     name: str

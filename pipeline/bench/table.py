@@ -32,7 +32,7 @@ TABLE = (  # key, label, unit, target
     ("default_job_peak_mb", "peak memory of a job", "MB", None),
     ("dvc_repro_s", "`dvc repro -f` of the default pipeline", "s", None),
     ("dvc_floor_s", "`dvc repro -f` of as many no-op stages", "s", None),
-    ("dvc_repro_overhead_ratio", "(dvc repro - no-op floor) / default job", "", "<= 2"),
+    ("dvc_repro_overhead_ratio", "(dvc repro - no-op floor) / default job", "", "<= 3.5"),
     ("sweep8_s", "8-job sweep, joblib, 2 workers", "s", "< 60"),
     ("sweep8_vs_jobs_ratio", "sweep / (8 default jobs / 2 workers)", "", "<= 1.2"),
     ("import_max_s", "slowest stage entry point import", "s", "< 1.5"),

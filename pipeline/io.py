@@ -153,13 +153,15 @@ def save_plan(path: Path, plan: Plan) -> None:
 def load_plan(path: Path) -> Plan:
     """Read a plan."""
     d = read_npz(path)
+    # Read first: a file that is no plan at all is named by the arrays every plan has.
+    states, accel = d["target_states"], d["target_accel"]
     band = None
     if "band_values" in d:
         ends = [None if np.isnan(v) else float(v) for v in d["band_ends"]]
         band = ArrivalBand(str(d["band_parameter"]), tuple(d["band_values"].tolist()),
                            tuple(d["band_caught"].tolist()), *ends)
     aim = float(d["aim_energy"])
-    target = Target(states=d["target_states"], accel=d["target_accel"],
+    target = Target(states=states, accel=accel,
                     delta_theta=float(d["delta_theta"]), c=float(d["c"]),
                     terminal_velocity=float(d["terminal_velocity"]), base_c=float(d["base_c"]),
                     base_delta_theta=float(d["base_delta_theta"]),

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline import io
+from pipeline import atomic, io
 from pipeline.config import Config, compose
 from pipeline.errors import exit_on_input_error
 from pipeline.machine import describe, machine
@@ -99,7 +99,7 @@ def figure(records: dict[str, TrialRecord], at_s: float, workspace: float, title
     axes[0].set_title(title, fontsize=9)
     axes[0].legend(fontsize=8, loc="lower left")
     axes[2].set_xlabel("time after the push (s)")
-    io.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=100))
+    atomic.atomic_write(path, lambda handle: fig.savefig(handle, format="png", dpi=100))
 
 
 def markdown(results: dict) -> str:
@@ -159,11 +159,11 @@ def main(argv: list[str] | None = None) -> None:
                "commit": project_commit(), "machine": machine(),
                "argv": sys.argv[1:] if argv is None else argv, "kicks_rad_s": args.kicks,
                "at_s": args.at, "workspace_m": config.robot.hand.workspace_m, "runs": runs}
-    with io.replaced_folder(args.out) as staging:
+    with atomic.replaced_folder(args.out) as staging:
         io.write_json(staging / "push.json", results)
         figure(records, args.at, config.robot.hand.workspace_m,
                f"seed {config.seed}: a push of {args.plot_kick:g} rad/s on θ̇", staging / "push.png")
-        io.write_text(staging / "push.md", markdown(results))
+        atomic.write_text(staging / "push.md", markdown(results))
     print(markdown(results).split("\n\n")[3])
     print(f"-> {args.out / 'push.md'}")
 

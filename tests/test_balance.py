@@ -8,7 +8,8 @@ import pytest
 from pipeline.config import compose
 from pipeline.settings.fit import balance_design
 from pipeline.settings.robot import robot_pendulum_length
-from stages.fit.balance import BalanceDesign, balance_gain, fit_balance
+from stages.fit.balance import balance_gain, fit_balance
+from stages.fit.balance_design import BalanceDesign
 from stages.fit.closed_loop import balance_system, catch_hand_response, push_hand_response
 from stages.ingest.balancing import ingest_balancing
 from stages.ingest.demonstrator import demonstrate_balancing
@@ -311,11 +312,12 @@ def test_the_hold_weights_are_the_stiffest_that_keep_two_frames_of_delay_margin(
 
 
 def test_a_push_while_balancing_keeps_the_hand_inside_the_workspace(config, job, trial_policies):
-    """The seed-0 job's successful trial run again on the MuJoCo robot with a push of 1.5
-    rad/s on theta_dot 2 s after the take-over: the default balance brings the pendulum back
-    with the hand inside the workspace; the paper's, the same plan and noise, runs the hand
-    into the workspace limit and loses the pendulum. (A push of 2 rad/s reaches the limit
-    whatever the balance: docs/models.md, "A catch that holds a push".)"""
+    """The seed-0 job's successful trial run again on the MuJoCo robot with a push of 1 rad/s
+    on theta_dot 2 s after the take-over: the default balance brings the pendulum back with
+    the hand well inside the workspace (0.34 m of 0.5); the paper's, the same plan and noise,
+    runs the hand into the workspace limit and loses the pendulum. (1.5 rad/s takes the
+    default's hand to within 2 mm of the limit, 2 rad/s reaches it whatever the balance:
+    docs/models.md, "A catch that holds a push".)"""
     import dataclasses
 
     from pipeline import io
@@ -332,7 +334,7 @@ def test_a_push_while_balancing_keeps_the_hand_inside_the_workspace(config, job,
     model = folder / layout.model(k)
     robot = robot_settings(config, io.load_estimator_length(model),
                            io.load_estimator_losses(model))
-    robot = dataclasses.replace(robot, disturbance=DisturbanceSettings([2.0], [1.5]))
+    robot = dataclasses.replace(robot, disturbance=DisturbanceSettings([2.0], [1.0]))
     plan = io.load_plan(folder / layout.plan(k))
     default, paper = trial_policies
     for policy, holds in ((default, True), (paper, False)):

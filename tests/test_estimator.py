@@ -7,12 +7,8 @@ import pytest
 from filterpy.kalman import ExtendedKalmanFilter
 from scipy.linalg import block_diag
 
-from stages.execute.estimator import (
-    FILTER_SUBSTEPS,
-    CommandHistory,
-    DelayedVisionEstimator,
-    ideal_propagate,
-)
+from stages.execute.estimator import DelayedVisionEstimator
+from stages.execute.pendulum_model import FILTER_SUBSTEPS, CommandHistory, ideal_propagate
 from stages.vocabulary import FRAME_DT
 
 # Floating-point results: `make test` runs this module again as on another CPU.

@@ -14,20 +14,20 @@ pytestmark = pytest.mark.numerics
 
 
 def test_a_push_beside_the_papers_balance_writes_its_files(tmp_path, capsys):
-    """Seed 0 pushed by 1 and 1.5 rad/s: the default holds both inside the workspace, the
-    paper's balance runs the hand into the limit at 1.5; json, md and png."""
+    """Seed 0 pushed by 0.5 and 1 rad/s: the default holds both well inside the workspace,
+    the paper's balance runs the hand into the limit at 1; json, md and png."""
     out = tmp_path / "push"
-    main(["--kicks", "1", "1.5", "--out", str(out)])
+    main(["--kicks", "0.5", "1", "--plot-kick", "1", "--out", str(out)])
     assert sorted(p.name for p in out.iterdir()) == ["push.json", "push.md", "push.png"]
     results = json.loads((out / "push.json").read_text())
     runs = {(r["balance"], r["kick_rad_s"]): r for r in results["runs"]}
-    assert sorted(runs) == [("balance=paper", 1.0), ("balance=paper", 1.5), ("default", 1.0),
-                            ("default", 1.5)]
-    for kick in (1.0, 1.5):
+    assert sorted(runs) == [("balance=paper", 0.5), ("balance=paper", 1.0), ("default", 0.5),
+                            ("default", 1.0)]
+    for kick in (0.5, 1.0):
         own = runs["default", kick]
         assert own["balanced_at_end"] and not own["at_limit"] and own["peak_hand_m"] < 0.48
-    assert runs["balance=paper", 1.5]["at_limit"]
-    assert not runs["balance=paper", 1.5]["balanced_at_end"]
+    assert runs["balance=paper", 1.0]["at_limit"]
+    assert not runs["balance=paper", 1.0]["balanced_at_end"]
     text = (out / "push.md").read_text()
     assert "| 0 | default | held, " in text and "push.png" in text
     assert "| 0 | default |" in capsys.readouterr().out

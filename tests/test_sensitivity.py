@@ -18,6 +18,7 @@ from pipeline.robustness import main
 from pipeline.seeds import TRIAL_SEED, rng_for
 from pipeline.sensitivity import DISTURBANCE, nominal_plant, one_at_a_time
 from pipeline.settings.execute import execution as execution_settings
+from pipeline.settings.robot import robot as robot_settings
 from pipeline.steps import layout
 from pipeline.study import CEM
 from stages.errors import InputError
@@ -89,18 +90,21 @@ def test_one_at_a_time_plants_vary_exactly_one_parameter(config):
 
 @pytest.fixture(scope="module")
 def caught(config, job):
-    """The seed-0 job's successful trial: its number, plan and balance policy."""
+    """The seed-0 job's successful trial: its number, plan, balance policy and the robot's
+    settings as that trial ran them (the estimator's calibrated length and losses)."""
     folder, summary = job
     k = summary["trials_to_success"]
     assert k is not None, summary["trials"]
-    return (k, io.load_plan(folder / layout.plan(k)),
-            io.load_balance(folder / layout.model(k)))
+    model = folder / layout.model(k)
+    robot = robot_settings(config, io.load_estimator_length(model),
+                           io.load_estimator_losses(model))
+    return k, io.load_plan(folder / layout.plan(k)), io.load_balance(model), robot
 
 
 def pushed(config, caught, times: list[float], kicks: list[float]):
     """The successful trial executed again with robot.disturbance (times, kicks)."""
-    k, plan, balance = caught
-    robot = dataclasses.replace(config.robot, disturbance=DisturbanceSettings(times, kicks))
+    k, plan, balance, robot = caught
+    robot = dataclasses.replace(robot, disturbance=DisturbanceSettings(times, kicks))
     return execute(robot, plan.accel, balance, execution_settings(config),
                    rng_for(config, TRIAL_SEED, k))
 

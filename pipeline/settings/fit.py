@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pipeline.config import Config, plain
-from stages.fit.balance import BalanceDesign
+from stages.fit.balance_design import BalanceDesign
 from stages.fit.bandwidths import BandwidthSearch
 from stages.fit.nonparametric import LocalModelSettings
 from stages.fit.rows import TrialSmoothing

@@ -24,7 +24,7 @@ import numpy as np
 
 from stages.execute.balance_law import balance_command, balance_gain_at, park_command
 from stages.execute.envelope import braking_envelope
-from stages.execute.estimator import CommandHistory, ideal_propagate
+from stages.execute.pendulum_model import CommandHistory, ideal_propagate
 from stages.task import arrival_energy, in_capture_region
 from stages.vocabulary import FRAME_DT, ArrivalBand, BalancePolicy, PendulumLosses
 

@@ -8,7 +8,8 @@ import numpy as np
 
 from stages.execute.balance_law import balance_command, balance_gain_at, park_command
 from stages.execute.envelope import braking_envelope
-from stages.execute.estimator import CommandHistory, DelayedVisionEstimator
+from stages.execute.estimator import DelayedVisionEstimator
+from stages.execute.pendulum_model import CommandHistory
 from stages.execute.servos import MassServo, ModelServo
 from stages.execute.settings import ExecutionSettings
 from stages.execute.vision import vision_timing

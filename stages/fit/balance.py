@@ -6,11 +6,10 @@ A local linear model of the Eq. 3 form is fitted to balancing data; its LQR gain
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import control
 import numpy as np
 
+from stages.fit.balance_design import BalanceDesign
 from stages.fit.closed_loop import balance_system
 from stages.fit.regression import linear_coefficients
 from stages.vocabulary import BalanceData, BalancePolicy
@@ -18,18 +17,6 @@ from stages.vocabulary import BalanceData, BalancePolicy
 # Eq. 3's features (theta, theta_dot, x, x_dot, x_ddot) a pendulum on a moving hand has: it
 # feels the hand only through its acceleration, not its position or velocity.
 PENDULUM_TERMS = [0, 1, 4]
-
-
-@dataclass(frozen=True)
-class BalanceDesign:
-    """How the balance policy is designed: Eq. 4 weights for the catch (and, optionally,
-    others for holding the pendulum once the catch is over) and the form of Eq. 3's fit."""
-
-    q: list[float]
-    r: float
-    hand_state_terms: bool  # fit Eq. 3's x and x_dot terms (the paper's), or hold them at 0
-    hold_q: list[float] | None = None  # Eq. 4 weights from hold_after_frames on; None: q
-    hold_after_frames: int = 0
 
 
 def balance_gain(coefficients: np.ndarray, q: list[float], r: float,

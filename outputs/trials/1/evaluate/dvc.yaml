@@ -48,11 +48,11 @@ stages:
       - stages/execute/balance_law.py
       - stages/execute/catch_model.py
       - stages/execute/envelope.py
-      - stages/execute/estimator.py
       - stages/execute/mjcf.py
+      - stages/execute/pendulum_model.py
       - stages/execute/world.py
       - stages/fit/__init__.py
-      - stages/fit/balance.py
+      - stages/fit/balance_design.py
       - stages/fit/bandwidths.py
       - stages/fit/closed_loop.py
       - stages/fit/hand_source.py

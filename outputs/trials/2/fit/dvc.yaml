@@ -37,6 +37,7 @@ stages:
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/balance.py
+      - stages/fit/balance_design.py
       - stages/fit/bandwidths.py
       - stages/fit/closed_loop.py
       - stages/fit/losses.py

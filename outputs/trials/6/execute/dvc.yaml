@@ -38,6 +38,7 @@ stages:
       - stages/execute/envelope.py
       - stages/execute/estimator.py
       - stages/execute/mjcf.py
+      - stages/execute/pendulum_model.py
       - stages/execute/servos.py
       - stages/execute/settings.py
       - stages/execute/trial.py

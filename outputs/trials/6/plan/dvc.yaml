@@ -37,8 +37,8 @@ stages:
       - stages/execute/balance_law.py
       - stages/execute/catch_model.py
       - stages/execute/envelope.py
-      - stages/execute/estimator.py
       - stages/execute/mjcf.py
+      - stages/execute/pendulum_model.py
       - stages/execute/world.py
       - stages/fit/__init__.py
       - stages/fit/bandwidths.py

@@ -13,12 +13,10 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
-from hydra.core.override_parser.overrides_parser import OverridesParser
-from hydra.errors import HydraException
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from pipeline.config import compose, group_options, validate
+from pipeline.config import compose, group_options, no_option, parse_overrides, validate
 from pipeline.errors import Interrupted, exit_on_input_error, exit_on_interrupt
 from pipeline.job import run_job
 from pipeline.steps.demonstrate import check_user_files
@@ -97,10 +95,7 @@ def preflight(argv: list[str]) -> None:
     own = [a for a in assignments if a.lstrip("+~").startswith("hydra")]
     check_hydra_choices([a for a in own if a.lstrip("+~").startswith("hydra/")])
     given = [a for a in assignments if a not in own]
-    try:
-        overrides = OverridesParser.create().parse_overrides(given)
-    except HydraException as error:
-        raise InputError(f"config override: {str(error).splitlines()[0]}") from None
+    overrides = parse_overrides(given)
     # The fixed overrides together (a robot model's file and its joint names go together)
     # with the first value of every sweep (a swept model file is what its fixed joint names
     # need), then each value of each sweep with the others' first.
@@ -130,11 +125,7 @@ def check_hydra_choices(given: list[str]) -> None:
     Hydra reports a missing one on a dozen lines with exit status 1; a group that does not
     exist at all is left to Hydra.
     """
-    try:
-        overrides = OverridesParser.create().parse_overrides(given)
-    except HydraException as error:
-        raise InputError(f"config override: {str(error).splitlines()[0]}") from None
-    for override in overrides:
+    for override in parse_overrides(given):
         if override.is_delete():
             continue
         group = override.get_key_element().lstrip("+~").split("@", 1)[0]
@@ -143,8 +134,7 @@ def check_hydra_choices(given: list[str]) -> None:
                   else [override.get_value_element_as_str()])
         missing = [v for v in values if v not in options]
         if options and missing:
-            raise InputError(f"config override {override.input_line!r}: {group} has no option "
-                             f"{missing[0]!r}; the options are {', '.join(options)}")
+            raise InputError(no_option(override.input_line, group, missing[0], options))
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""Bad input: malformed demonstrations, `.npz` files with pickles, impossible config values.
+"""Bad input: malformed demonstrations, `.npz` files with pickles, impossible config values,
+overrides Hydra cannot use (each saying what to type instead).
 
 Each is refused with one line naming the file or field and what was expected; from the CLI with
 exit status 2, no traceback and nothing left in `outputs/`. The CLI cases not marked slow are
@@ -35,7 +36,7 @@ from pipeline import io
 from pipeline.config import compose
 from pipeline.project import PROJECT_ROOT
 from pipeline.run import preflight
-from pipeline.steps.demonstrate import demonstrate
+from pipeline.steps.demonstrate import check_user_files, demonstrate
 from stages.errors import InputError
 from stages.ingest.balancing import ingest_balancing
 from stages.ingest.demonstration import ingest_demonstration
@@ -149,7 +150,7 @@ BAD_CONFIG = {  # override: the field the message must name
     "balance.q=[1200,25,inf,50]": "balance.q[2]",
     "robot.physics_hz=0": "robot.physics_hz",
     "trials.max=0": "trials.max",
-    "model=nonexistent": "model/nonexistent",
+    "model=nonexistent": "model has no option 'nonexistent'",
     "nosuch=1": "nosuch",
     "robot.hand.nosuch=1": "robot.hand.nosuch",
 }
@@ -167,6 +168,84 @@ def test_an_impossible_config_value_names_the_field(override):
 ])
 def test_cli_refuses_an_impossible_config_value_with_one_line_exit_2(tmp_path, override):
     _assert_refused(_cli([override, "tracking=off"], tmp_path), tmp_path, BAD_CONFIG[override])
+
+
+# --- errors that say what to type instead ------------------------------------------------
+
+MODEL = "conf/robot/models/cartpole.xml"
+HINGE = "robot.hinge=hinge_1"  # this model's hinge joint's name (robot.hinge)
+HAND_COLOR = "demo.video.hand_color='#2ca02c'"
+WHAT_TO_TYPE = {  # overrides: what the one line says to type, and those overrides typed
+    "model=nonparametic": ("the options are nonparametric, parametric", ["model=nonparametric"]),
+    "demo.video.hand_color=#2ca02c": (f'type "{HAND_COLOR}"', [HAND_COLOR]),
+    "sweep=paper": ("type +sweep=paper", ["+sweep=paper"]),
+    f"robot.mjcf={MODEL}": (f"type robot=mjcf robot.path={MODEL}",
+                            ["robot=mjcf", f"robot.path={MODEL}", HINGE]),
+    "robot=mjcf": ("config robot.path = None: expected a MuJoCo MJCF file, which robot=mjcf "
+                   "needs: type robot.path=FILE", ["robot=mjcf", f"robot.path={MODEL}", HINGE]),
+    "modl=parametric": ("did you mean model=parametric?", ["model=parametric"]),
+    "robot.hand.nosuch=1": ("robot.hand has no key 'nosuch'; its keys are mass_kg, workspace_m",
+                            ["robot.hand.mass_kg=1"]),
+}
+
+
+@pytest.mark.parametrize("override", WHAT_TO_TYPE)
+def test_a_config_error_says_what_to_type_and_that_works(override):
+    """One line naming what to type instead; typed, it composes and validates."""
+    said, typed = WHAT_TO_TYPE[override]
+    with pytest.raises(InputError) as caught:
+        compose(override.split())
+    _assert_one_line_naming(str(caught.value), said)
+    check_user_files(compose(typed))
+
+
+def test_a_sweep_of_values_that_need_quotes_is_quoted_value_by_value(capsys):
+    with pytest.raises(SystemExit) as caught:
+        preflight(["demo.video.hand_color=#2ca02c,#ff0000"])
+    assert caught.value.code == 2
+    typed = "demo.video.hand_color='#2ca02c','#ff0000'"
+    _assert_one_line_naming(capsys.readouterr().err, f'type "{typed}"')
+    assert preflight([typed]) is None
+
+
+CONF = PROJECT_ROOT / "conf"
+GROUPS = sorted({path.parent.relative_to(CONF).as_posix() for path in CONF.glob("*/**/*.yaml")
+                 if path.parent.name not in ("models", "recordings")})
+
+
+@pytest.mark.parametrize("group", GROUPS)
+def test_a_misspelt_choice_of_any_group_lists_the_groups_options(capsys, group):
+    """Every group of conf/ (hydra/launcher with the launchers of Hydra's plugins too)."""
+    options = sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+    choice = f"{'+' if group == 'sweep' else ''}{group}=nosuch"
+    with pytest.raises(SystemExit) as caught:
+        preflight([choice])
+    assert caught.value.code == 2
+    message = capsys.readouterr().err
+    _assert_one_line_naming(message, f"{group} has no option 'nosuch'", "the options are")
+    listed = message.split("the options are ", 1)[1].split(" (")[0].strip().split(", ")
+    assert set(options) <= set(listed), (options, listed)
+
+
+def test_a_missing_mjcf_file_cannot_be_read(tmp_path):
+    missing = tmp_path / "robot.xml"
+    with pytest.raises(InputError) as caught:
+        check_user_files(compose(["robot=mjcf", f"robot.path={missing}"]))
+    _assert_one_line_naming(str(caught.value), f"{missing}: cannot read the MJCF model",
+                            "no such file")
+
+
+FAST_TYPED = {"demo.video.hand_color=#2ca02c", "model=nonparametic", "robot=mjcf"}
+
+
+@pytest.mark.parametrize("override", [
+    pytest.param(o, marks=() if o in FAST_TYPED else pytest.mark.slow)
+    for o in [*WHAT_TO_TYPE, "robot=mjcf robot.path=missing.xml"]])
+def test_cli_says_what_to_type_with_one_line_exit_2(tmp_path, override):
+    """From the CLI (refused in preflight, before Hydra writes anything)."""
+    said = WHAT_TO_TYPE[override][0] if override in WHAT_TO_TYPE else \
+        "missing.xml: cannot read the MJCF model"
+    _assert_refused(_cli([*override.split(), "tracking=off"], tmp_path), tmp_path, said)
 
 
 # --- .npz inputs: never unpickled -----------------------------------------------------------

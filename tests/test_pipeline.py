@@ -52,7 +52,7 @@ def _run(args: list[str], cwd: Path) -> subprocess.CompletedProcess:
     ("robot.pendulum.rod_length_m=-0.3", "robot.pendulum.rod_length_m"),
     ("robot.physics_hz=0", "robot.physics_hz"),
     ("smoothing.swing=0", "smoothing.swing"),
-    ("model=nosuch", "model/nosuch"),
+    ("model=nosuch", "model has no option 'nosuch'"),
     ("+nosuch=1", "nosuch"),
 ])
 def test_impossible_config_value_is_one_line_exit_2(tmp_path, override, field):

@@ -118,8 +118,9 @@ def test_a_model_without_a_usable_slider_actuator_is_refused(tmp_path, actuator,
 def test_not_an_mjcf_file_is_refused_naming_it(tmp_path):
     path = tmp_path / "robot.xml"
     path.write_text("<mujoco><worldbody><body></mujoco>")
-    for bad in (path, tmp_path / "missing.xml"):
-        with pytest.raises(InputError, match="not a MuJoCo MJCF model"):
+    for bad, said in ((path, "not a MuJoCo MJCF model"),
+                      (tmp_path / "missing.xml", "cannot read the MJCF model")):
+        with pytest.raises(InputError, match=f"{bad}: {said}"):
             build_world(compose(["robot=mjcf", f"robot.path={bad}"]).robot)
 
 

@@ -1,10 +1,16 @@
 """The config: the typed schema of `conf/` and loading a composed config into it.
 
 `experiment` is one experiment's schema, `robustness` the robustness study's, `relations` the
-checks between fields, `loading` validation, params.yaml and Hydra's composition. This module
-re-exports them.
+checks between fields, `composition` Hydra's composition and its errors, `loading` validation
+and params.yaml. This module re-exports them.
 """
 
+from pipeline.config.composition import (
+    compose_raw,
+    group_options,
+    no_option,
+    parse_overrides,
+)
 from pipeline.config.experiment import (
     AUTO_PUMPS,
     PUMPS,
@@ -24,9 +30,7 @@ from pipeline.config.experiment import (
 )
 from pipeline.config.loading import (
     compose,
-    compose_raw,
     compose_robustness,
-    group_options,
     load_params,
     validate,
 )
@@ -36,4 +40,4 @@ __all__ = ["AUTO_PUMPS", "PUMPS", "AdjustConfig", "BalanceConfig", "CaptureConfi
            "DemoConfig", "DemonstratorConfig", "FeasibilityConfig", "ModelConfig",
            "PlannerConfig", "PlantRanges", "RobustnessConfig", "StateWeights", "StudyMode",
            "TrackingConfig", "compose", "compose_raw", "compose_robustness", "group_options",
-           "job_name", "load_params", "plain", "validate"]
+           "job_name", "load_params", "no_option", "parse_overrides", "plain", "validate"]

@@ -1,6 +1,6 @@
 """Loading a composed config into its schema: validation (OmegaConf's types, unknown keys and
-Enum choices; the fields' bounds; the relations between fields), params.yaml, Hydra's
-composition of `conf/`."""
+Enum choices; the fields' bounds; the relations between fields), params.yaml, and `compose`,
+Hydra's composition of `conf/` (`pipeline.config.composition`) validated."""
 
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ import yaml
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from pipeline.config.composition import compose_raw
 from pipeline.config.experiment import Config, plain
 from pipeline.config.relations import RELATIONS, refuse
 from pipeline.config.robustness import RobustnessConfig
-from pipeline.project import PROJECT_ROOT
 from stages.errors import InputError
 
 
@@ -89,30 +89,3 @@ def compose(overrides: list[str] | None = None) -> Config:
 def compose_robustness(overrides: list[str] | None = None) -> RobustnessConfig:
     """Compose conf/robustness.yaml with Hydra overrides and validate it."""
     return validate(compose_raw("robustness", overrides), RobustnessConfig)
-
-
-def compose_raw(name: str, overrides: list[str] | None = None) -> Any:
-    """The config `name` of `conf/` composed by Hydra with the overrides (unvalidated)."""
-    # Hydra's import costs a DVC stage process, which reads params.yaml, half a second for nothing.
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_dir
-    from hydra.errors import HydraException
-
-    try:
-        with initialize_config_dir(str(PROJECT_ROOT / "conf"), version_base="1.3"):
-            return hydra_compose(name, overrides=overrides or [])
-    except (HydraException, OmegaConfBaseException) as error:
-        raise InputError(f"config: {str(error).splitlines()[0]}") from None
-
-
-def group_options(group: str) -> list[str]:
-    """The options of config group `group` (e.g. `hydra/launcher`) in conf/ and Hydra's plugins;
-    [] for a group that does not exist."""
-    # As in `compose_raw`: a DVC stage process never loads Hydra.
-    from hydra import initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
-    with initialize_config_dir(str(PROJECT_ROOT / "conf"), version_base="1.3"):
-        return sorted(GlobalHydra.instance().config_loader().get_group_options(group))
-
-

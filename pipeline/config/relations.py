@@ -41,10 +41,14 @@ def _experiment_relations(config: Config, node: str = "") -> None:
     robot, demo, lwr, adjust = config.robot, config.demo, config.model.lwr, config.adjust
     if robot.physics_hz % 60:
         refuse(_key(node, "robot.physics_hz"), robot.physics_hz, "a positive multiple of 60")
-    for name in ("workspace_m", "accel_limit_m_s2"):
-        if getattr(robot.hand, name) is None and not robot.path:
-            refuse(_key(node, f"robot.hand.{name}"), None,
-                    "a value > 0 (null, the model's own, needs a model file robot.path)")
+    # robot=mjcf's path is `???` in its YAML, but a MISSING value does not override the
+    # default's null in Hydra's merge: the missing file shows as null hand limits.
+    needs = [f"robot.hand.{name} = null (the model's own)"
+             for name in ("workspace_m", "accel_limit_m_s2") if getattr(robot.hand, name) is None]
+    if not robot.path and (robot.name == "mjcf" or needs):
+        refuse(_key(node, "robot.path"), None,
+                f"a MuJoCo MJCF file, which {'robot=mjcf' if robot.name == 'mjcf' else needs[0]}"
+                f" needs: type robot.path=FILE")
     pumps = demo.demonstrator.pumps
     if pumps not in PUMPS or isinstance(pumps, bool | float):
         refuse(_key(node, "demo.demonstrator.pumps"), pumps,

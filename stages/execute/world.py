@@ -377,6 +377,10 @@ def build_world(robot: RobotSettings) -> World:
                      workspace=hand.workspace_m, accel_limit=hand.accel_limit_m_s2)
     path = model_path(robot)
     try:
+        path.read_bytes()
+    except OSError as error:
+        raise InputError(f"{path}: cannot read the MJCF model ({error.strerror})") from None
+    try:
         model = mujoco.MjModel.from_xml_path(str(path))
     except ValueError as error:
         first = str(error).strip().splitlines()[0] if str(error).strip() else "unreadable"

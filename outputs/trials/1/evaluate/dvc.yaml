@@ -13,6 +13,7 @@ stages:
       - pipeline/atomic.py
       - pipeline/colors.py
       - pipeline/config/__init__.py
+      - pipeline/config/composition.py
       - pipeline/config/experiment.py
       - pipeline/config/loading.py
       - pipeline/config/relations.py

@@ -53,6 +53,8 @@ params: setup
 	$(BIN)/python -m pipeline.dvcfile
 
 # Ignored outputs only: the committed metrics and plot data stay (make repro rewrites them).
+# Staging folders a killed run left go wherever they are (their files may match committed paths).
 clean:
+	find outputs -name '.*.staging.*' -prune -exec rm -rf {} +
 	git clean -qfdX outputs
 	rm -rf .dvc/tmp .dvc/cache

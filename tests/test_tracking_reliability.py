@@ -4,7 +4,8 @@ subprocesses of the Hydra app and the DVC report stage, real signals.
 - A job logs to a real server and its runs read back; an unreachable server stops the job in
   seconds with one line, exit status 2, before any trial runs.
 - SIGINT/SIGTERM sent while the job waits at a pause point (`pipeline.pause`): after trial 1
-  they leave no run and no files; while logging, the runs end KILLED.
+  they leave no run and no files; while logging, the runs end KILLED. A `kill -9` of a sweep
+  leaves its job's staging folder, which the sweep run again into its folder removes.
 - A re-run skips jobs whose config already FINISHED (digest tag) and runs the missing ones;
   the DVC report stage logs once.
 - 8 joblib workers writing to one fresh SQLite store lose no run, metric point or artifact.
@@ -257,6 +258,26 @@ def test_sigterm_while_logging_leaves_runs_killed_and_a_rerun_completes(tmp_path
     status, _, err = _app([f"hydra.run.dir={out}/again", *args])
     assert status == 0, err
     assert sorted(r.info.status for r in parent_runs(uri, "log")) == ["FINISHED", "KILLED"]
+
+
+@pytest.mark.slow
+def test_kill_9_of_a_sweep_leaves_a_staging_folder_that_its_rerun_removes(tmp_path):
+    """SIGKILL runs no clean-up: the job's staging folder stays, hidden, in the sweep folder;
+    the same sweep run again into that folder removes it and completes."""
+    sweep = tmp_path / "sweep"
+    args = ["-m", f"hydra.sweep.dir={sweep}", "tracking=off", "seed=0"]
+    marker = tmp_path / "trial_done"
+    proc = _start_paused(args, "trial_done", marker)
+    _wait_paused(proc, marker)
+    os.killpg(proc.pid, signal.SIGKILL)
+    _finish(proc)
+    [stale] = sweep.glob(".0_*.staging.*")
+    assert (stale / "trials" / "1" / "evaluation.json").exists()
+    status, out, err = _app(args)
+    assert status == 0 and "success on trial" in out, err
+    assert not list(sweep.glob(".*.staging.*"))
+    [job] = sweep.glob("0_*")
+    assert (job / "summary.json").exists()
 
 
 # ---------------------------------------------------------------------------------------------

@@ -2,7 +2,8 @@
 
 Under `demonstration/` on the `sim_time` timeline (the demonstration's own: the video's time
 from its trim, times the Froude time scale if rescaled): the video (an MP4 as an `AssetVideo`
-with a frame reference per frame, other containers as downsampled images), the hand and tip
+with a frame reference per frame, other containers and codecs Rerun does not decode, such as
+the MPEG-4 part 2 OpenCV writes, as downsampled images), the hand and tip
 markers as tracked (`Points2D` in the video's pixels, in the markers' colours; grey where
 interpolated), and the demonstration's θ and x. Only the job's recording holds it: a copy per
 trial file would repeat the video in each.
@@ -22,7 +23,7 @@ from pipeline.steps import layout
 from stages.ingest.video import video_frames
 
 ROOT = "demonstration"
-MP4_SUFFIXES = {".mp4", ".m4v"}  # what Rerun's AssetVideo decodes; others are sent as images
+MP4_SUFFIXES = {".mp4", ".m4v"}  # what Rerun's AssetVideo reads (in the codecs it decodes)
 IMAGE_FPS = 10.0  # other containers: at most this many frames a second ...
 IMAGE_WIDTH = 320  # ... at most this wide, JPEG-compressed, to keep the recording small
 LOST_COLOR = (150, 150, 150)  # a marker interpolated over frames where it was lost
@@ -36,6 +37,18 @@ def video_of(job: Path) -> tuple[dict, dict[str, np.ndarray]] | None:
     return io.read_json(record), io.read_npz(Path(job) / layout.VIDEO_TRACKS)
 
 
+def mp4_asset(path: Path) -> tuple[rr.AssetVideo, np.ndarray] | None:
+    """The video as Rerun's AssetVideo with its frames' timestamps [ns]; None for another
+    container or a codec Rerun does not decode."""
+    if path.suffix.lower() not in MP4_SUFFIXES:
+        return None
+    asset = rr.AssetVideo(path=path)
+    try:
+        return asset, asset.read_frame_timestamps_nanos()
+    except RuntimeError:  # 'Video track uses unsupported codec "mp4v"'
+        return None
+
+
 def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -> None:
     """The video, its marker overlay and a note of what tracking found, under `demonstration/`."""
     path, scale = Path(record["path"]), float(record.get("time_scale", 1.0))
@@ -45,10 +58,10 @@ def log_video(rec, record: dict, tracks: dict[str, np.ndarray], timeline: str) -
         f"{record['tip_lost']} frames (interpolated); {1000 * record['metres_per_px']:.3f} mm/px"
         + ("" if path.is_file() else "; the video is no longer there")), static=True)
     t = np.asarray(tracks["t"], float)
-    if path.is_file() and path.suffix.lower() in MP4_SUFFIXES:
-        asset = rr.AssetVideo(path=path)
+    found = mp4_asset(path) if path.is_file() else None
+    if found is not None:
+        asset, stamps = found
         rec.log(f"{ROOT}/video", asset, static=True)
-        stamps = asset.read_frame_timestamps_nanos()
         start, end = record["start_s"] * 1e9, (record["start_s"] + t[-1]) * 1e9 + 1e6
         stamps = stamps[(stamps >= start - 1e6) & (stamps <= end)]
         rec.send_columns(f"{ROOT}/video", indexes=[rr.TimeColumn(

@@ -39,10 +39,13 @@ test-fast: setup
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -n $(WORKERS) -m "not slow"
 
 # The MLflow UI over outputs/, wherever the project now is; prints the URL of the runs view.
+# `make ui HOST=0.0.0.0` listens on every interface (no login: docs/tracking.md). HOST is set
+# with `=`, so only the command line changes it, never an exported HOST in the environment.
+HOST = 127.0.0.1
 PORT ?= 5000
 
 ui: setup
-	$(BIN)/python -m pipeline.ui --port $(PORT)
+	$(BIN)/python -m pipeline.ui --host $(HOST) --port $(PORT)
 
 lint: setup
 	$(BIN)/ruff check .

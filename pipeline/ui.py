@@ -3,13 +3,19 @@
 A SQLite store keeps each experiment's and each run's artifact location as an absolute
 `file://` URI, so a copied or moved `outputs/` folder would show no artifacts. This command
 first points every location inside an `mlartifacts/` folder at the `mlartifacts/` beside the
-store as it is now, then starts `mlflow server` on 127.0.0.1 over the store and prints the URL
-of the experiment's runs view once the server answers. Ctrl-C stops the server.
+store as it is now, then starts `mlflow server` over the store and prints the URL of the
+experiment's runs view once the server answers. Ctrl-C stops the server.
+
+It listens on 127.0.0.1 unless `--host` says otherwise (`make ui HOST=0.0.0.0`): the server
+has no login, so anyone who reaches the port can read and delete runs; docs/tracking.md shows
+the `ssh -L` way instead. Bound wider, the server accepts the Host headers MLflow accepts by
+default (localhost, private addresses) and this machine's own names and addresses.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import os
 import signal
 import socket
@@ -28,7 +34,8 @@ from pipeline.tracking.store import check_server, default_store, sqlite_path
 from stages.errors import InputError
 
 ARTIFACTS = "mlartifacts"  # the artifact folder beside the store (pipeline.tracking.store)
-HOST = "127.0.0.1"  # the UI is for this machine's user; a shared server is `mlflow server`
+HOST = "127.0.0.1"  # the default: the UI is for this machine's user
+WILDCARDS = ("0.0.0.0", "::")  # every interface
 START_TIMEOUT_S = 120.0  # the server answers in about 12 s on a 2-core machine
 STOP_WAIT_S = 10.0  # a server with no open connection ends in about a second
 
@@ -81,15 +88,52 @@ def runs_url(base: str, experiment: str | None) -> str:
     return f"{base}/#/experiments/{experiment}/runs?workflowType=machine_learning"
 
 
-def _port_free(port: int) -> bool:
-    """Whether nothing listens on HOST:port."""
-    with socket.socket() as probe:
+def url_host(host: str) -> str:
+    """`host` as a URL writes it (an IPv6 address in brackets)."""
+    return f"[{host}]" if ":" in host else host
+
+
+def machine_name() -> str:
+    """The name other machines reach this one by: its fully qualified name where it has one."""
+    fqdn, name = socket.getfqdn(), socket.gethostname()
+    return fqdn if "." in fqdn and not fqdn.startswith("localhost") else name
+
+
+def allowed_hosts(host: str, port: int, extra: tuple[str, ...] = ()) -> list[str] | None:
+    """The Host headers the server accepts bound to `host`: None (MLflow's default) on
+    127.0.0.1, else MLflow's default and the names and addresses the machine is reached by;
+    `extra` as well."""
+    if host == HOST and not extra:
+        return None
+    # MLflow's own list, imported only here: importing mlflow costs the default UI a second
+    from mlflow.server.security_utils import get_default_allowed_hosts
+
+    names = {host} if host != HOST else set()
+    if host in WILDCARDS:
+        name = socket.gethostname()
+        try:
+            addresses = socket.gethostbyname_ex(name)[2]
+        except OSError:  # a name without an address in DNS or /etc/hosts
+            addresses = []
+        names = {name, machine_name(), *addresses}
+    own = sorted(f"{url_host(n)}{end}" for n in names for end in ("", f":{port}"))
+    return [*get_default_allowed_hosts(), *own, *extra]
+
+
+def _listen_problem(host: str, port: int) -> str | None:
+    """Why the server could not listen on host:port (in use, no such address), None if it can."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family) as probe:
         probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
-            probe.bind((HOST, port))
-        except OSError:
-            return False
-    return True
+            probe.bind((host, port))
+        except OSError as error:
+            if error.errno == errno.EADDRINUSE:
+                return (f"--port {port}: {url_host(host)}:{port} is in use (expected a free port, "
+                        f"e.g. `make ui PORT={port + 1}`)")
+            return (f"--host {host}: cannot listen there ({error.strerror or error}; expected an "
+                    "address of this machine, 127.0.0.1 or 0.0.0.0)")
+    return None
 
 
 def _wait_until_healthy(base: str, server: subprocess.Popen) -> None:
@@ -108,26 +152,37 @@ def _wait_until_healthy(base: str, server: subprocess.Popen) -> None:
     raise InputError(f"mlflow server did not answer {base}/health in {START_TIMEOUT_S:.0f} s")
 
 
-def serve(outputs: Path, experiment: str, port: int) -> int:
-    """Relocate the store in `outputs`, serve it on HOST:port until stopped; the exit status."""
+def serve(outputs: Path, experiment: str, port: int, host: str = HOST,
+          also_allowed: tuple[str, ...] = ()) -> int:
+    """Relocate the store in `outputs`, serve it on host:port until stopped (accepting the Host
+    headers `also_allowed` too); the exit status."""
     db = Path(outputs) / "mlflow.db"
     if not db.is_file():
         raise InputError(f"{db}: no MLflow store (expected one written by `make repro` or a "
                          "job with tracking on)")
-    if not _port_free(port):
-        raise InputError(f"--port {port}: {HOST}:{port} is in use (expected a free port, "
-                         f"e.g. `make ui PORT={port + 1}`)")
+    if problem := _listen_problem(host, port):
+        raise InputError(problem)
     changed = relocate(db)
     if changed:
         print(f"pointed {changed} artifact locations at {(db.parent / ARTIFACTS).resolve()}")
-    base = f"http://{HOST}:{port}"
     command = [sys.executable, "-m", "mlflow", "server", "--backend-store-uri",
                f"sqlite:///{db.resolve()}", "--artifacts-destination",
-               str((db.parent / ARTIFACTS).resolve()), "--host", HOST, "--port", str(port),
+               str((db.parent / ARTIFACTS).resolve()), "--host", host, "--port", str(port),
                "--workers", "1"]
+    allowed = allowed_hosts(host, port, also_allowed)
+    if allowed is not None:
+        command += ["--allowed-hosts", ",".join(allowed)]
+    if host != HOST:
+        print(f"listening on {url_host(host)}:{port}: whoever reaches it can read and delete "
+              "runs, with no login (docs/tracking.md: `ssh -L` keeps it on 127.0.0.1)")
+    # the server's own check goes to an address it listens on; the URL printed, to one a
+    # browser elsewhere can use
+    local = {"0.0.0.0": "127.0.0.1", "::": "::1"}.get(host, host)
+    shown = machine_name() if host in WILDCARDS else host
     server = subprocess.Popen(command, start_new_session=True)
     try:
-        _wait_until_healthy(base, server)
+        _wait_until_healthy(f"http://{url_host(local)}:{port}", server)
+        base = f"http://{url_host(shown)}:{port}"
         print(f"MLflow UI: {runs_url(base, experiment_id(db, experiment))}  (Ctrl-C stops it)",
               flush=True)
         return server.wait()
@@ -160,12 +215,20 @@ def main(argv: list[str] | None = None) -> int:
                         help="the outputs folder holding mlflow.db (default: the project's)")
     parser.add_argument("--experiment", default=None,
                         help="the experiment to open (default: the config's tracking.experiment)")
+    parser.add_argument("--host", default=HOST,
+                        help="the address to listen on (default: 127.0.0.1, this machine only; "
+                             "0.0.0.0: every interface, without a login)")
     parser.add_argument("--port", type=int, default=5000,
-                        help="the port on 127.0.0.1 (default: mlflow server's own, 5000)")
+                        help="the port (default: mlflow server's own, 5000)")
+    parser.add_argument("--allowed-hosts", default="",
+                        help="more Host headers to accept, comma-separated (e.g. a proxy's "
+                             "name:port), beyond localhost, private addresses and this "
+                             "machine's names")
     args = parser.parse_args(argv)
     outputs = args.outputs or sqlite_path(default_store(PROJECT_ROOT)[0]).parent
     experiment = args.experiment or compose().tracking.experiment
-    return serve(outputs, experiment, args.port)
+    also = tuple(h.strip() for h in args.allowed_hosts.split(",") if h.strip())
+    return serve(outputs, experiment, args.port, args.host, also)
 
 
 if __name__ == "__main__":

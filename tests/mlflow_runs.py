@@ -1,5 +1,6 @@
-"""MLflow stores and runs as the tracking tests check them: a real `mlflow server`, and what a
-job's parent and trial runs must hold (shared by test_tracking_reliability and test_launchers)."""
+"""MLflow stores and runs as the tracking tests check them: a real `mlflow server`, the UI
+command (`python -m pipeline.ui`), and what a job's parent and trial runs must hold (shared by
+test_tracking_reliability, test_launchers, test_ui and test_remote_viewing)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 import urllib.request
 from collections.abc import Iterator
@@ -17,8 +19,11 @@ from typing import Any
 import pytest
 from runs import free_port
 
+from pipeline.project import PROJECT_ROOT
+
 MLFLOW = Path(sys.executable).with_name("mlflow")
 SERVER_START_S = 120
+UI_START_S = 180  # the UI's server answers in about 12 s on an idle 2-core machine
 ENV = {**os.environ, "MPLBACKEND": "Agg", "DVC_NO_ANALYTICS": "1"}
 
 
@@ -150,3 +155,28 @@ def wait_healthy(uri: str, server: subprocess.Popen, log: Path) -> None:
             pass
         assert time.monotonic() < deadline, "mlflow server did not start"
         time.sleep(0.5)
+
+
+def started_ui(args: list[str]) -> tuple[subprocess.Popen, list[str]]:
+    """Start `python -m pipeline.ui ARGS`; return it and the lines it printed up to the URL
+    (`MLflow UI: ...`, the last), once its server answers."""
+    ui = subprocess.Popen([sys.executable, "-m", "pipeline.ui", *args], cwd=PROJECT_ROOT,
+                          stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                          start_new_session=True)
+    printed: list[str] = []
+    ready = threading.Event()
+
+    def read() -> None:
+        """Collect the command's lines until it prints the URL (or exits)."""
+        for line in ui.stdout:
+            printed.append(line)
+            if line.startswith("MLflow UI: "):
+                break
+        ready.set()
+
+    threading.Thread(target=read, daemon=True).start()
+    if not ready.wait(UI_START_S) or not printed or not printed[-1].startswith("MLflow UI: "):
+        os.killpg(ui.pid, signal.SIGKILL)
+        ui.wait()
+        pytest.fail(f"no URL printed in {UI_START_S} s: {printed}")
+    return ui, printed

@@ -7,11 +7,11 @@ import json
 import shutil
 import subprocess
 import sys
-import threading
 import urllib.request
 from pathlib import Path
 
 import pytest
+from mlflow_runs import started_ui
 from runs import free_port
 
 from pipeline.config import compose
@@ -20,7 +20,6 @@ from pipeline.project import PROJECT_ROOT
 from pipeline.ui import moved, relocate, runs_url
 
 EXPERIMENT = "ui"
-UI_START_S = 180  # the server answers in about 12 s on an idle 2-core machine
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -91,23 +90,8 @@ def test_relocation_reroots_only_paths_inside_an_artifact_folder(tmp_path):
 
 def _serve(outputs: Path, port: int) -> tuple[subprocess.Popen, str]:
     """Start the UI command on `outputs`; return it and the URL it prints once it answers."""
-    ui = subprocess.Popen([sys.executable, "-m", "pipeline.ui", "--outputs", str(outputs),
-                           "--experiment", EXPERIMENT, "--port", str(port)], cwd=PROJECT_ROOT,
-                          stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    printed: list[str] = []
-    ready = threading.Event()
-
-    def read() -> None:
-        """Collect the command's lines until it prints the URL (or exits)."""
-        for line in ui.stdout:
-            printed.append(line)
-            if line.startswith("MLflow UI: "):
-                break
-        ready.set()
-
-    threading.Thread(target=read, daemon=True).start()
-    assert ready.wait(UI_START_S), f"no URL printed in {UI_START_S} s: {printed}"
-    assert printed and printed[-1].startswith("MLflow UI: "), printed
+    ui, printed = started_ui(["--outputs", str(outputs), "--experiment", EXPERIMENT,
+                              "--port", str(port)])
     return ui, printed[-1].split()[2]
 
 

@@ -23,6 +23,7 @@ stages:
     - pipeline/config/loading.py
     - pipeline/config/relations.py
     - pipeline/config/robustness.py
+    - pipeline/config/user_files.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -65,6 +66,10 @@ stages:
     - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
+    - ${dvc_deps.demo_path}
+    - ${dvc_deps.demo_balance_path}
+    - ${dvc_deps.demo_video_path}
+    - ${dvc_deps.robot_path}
     params:
     - seed
     - capture
@@ -101,6 +106,7 @@ stages:
     - pipeline/config/loading.py
     - pipeline/config/relations.py
     - pipeline/config/robustness.py
+    - pipeline/config/user_files.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -134,6 +140,7 @@ stages:
     - stages/task.py
     - stages/vocabulary.py
     - outputs/demo
+    - ${dvc_deps.robot_path}
     params:
     - capture
     - smoothing

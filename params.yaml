@@ -168,3 +168,10 @@ success:
   angle_rad: 0.35
 feasibility:
   work_share: 0.65
+dvc_deps:
+  unset:
+    None: pipeline/dvc_stages.py
+  demo_path: pipeline/dvc_stages.py
+  demo_balance_path: pipeline/dvc_stages.py
+  demo_video_path: pipeline/dvc_stages.py
+  robot_path: pipeline/dvc_stages.py

@@ -59,6 +59,17 @@ success:
   hold_s: 5.0  # balanced this long ...
   angle_rad: 0.35  # ... within this angle of upright, the hand inside the workspace
 
+# What DVC's stages depend on for each key naming a user's file (pipeline/config/user_files.py):
+# the file, or where the key is null the stages' entry point, on which they depend anyway.
+# Derived, never set: a null interpolates into oc.select's key as "None", which only
+# `unset.None` matches; any path finds nothing there and falls back to itself.
+dvc_deps:
+  unset: {None: pipeline/dvc_stages.py}
+  demo_path: "${oc.select:'dvc_deps.unset.${demo.path}','${demo.path}'}"
+  demo_balance_path: "${oc.select:'dvc_deps.unset.${demo.balance_path}','${demo.balance_path}'}"
+  demo_video_path: "${oc.select:'dvc_deps.unset.${demo.video.path}','${demo.video.path}'}"
+  robot_path: "${oc.select:'dvc_deps.unset.${robot.path}','${robot.path}'}"
+
 hydra:
   job:
     chdir: false

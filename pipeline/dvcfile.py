@@ -12,9 +12,12 @@ at the root runs them all, since the report depends on every trial's files.
 A stage's `deps` are the files its step reads and the project modules its entry point imports,
 found by reading their imports (`code_deps`), so they cannot drift from the code: a package
 folder where the stage imports every file in it, else the files. Its `params` are the config
-keys the step reads. The user's files params.yaml names (`demo.path`, `demo.balance_path`,
-`demo.video.path`) are deps of `demonstrate`: after setting one, `make params` writes them in.
-A test keeps the committed files equal to what this writes.
+keys the step reads. The user's files it reads (`demo.path`, `demo.balance_path`,
+`demo.video.path` for `demonstrate`, `robot.path` for every step) are deps through params.yaml's
+`dvc_deps` (`${dvc_deps.robot_path}`, `pipeline.config.user_files`), which DVC interpolates when
+it reads dvc.yaml: set in params.yaml (then `make params`) or by `dvc exp run -S`, a file is a
+dep of the stages that read it. A trial step's dvc.yaml takes `dvc_deps` from the root's
+params.yaml (`vars`). A test keeps the committed files equal to what this writes.
 """
 
 from __future__ import annotations
@@ -27,11 +30,11 @@ from typing import Any
 import yaml
 
 from pipeline import atomic
-from pipeline.config import Config, load_params
+from pipeline.config.user_files import DVC_DEPS, dvc_entry
 from pipeline.dvc_stages import OUTPUTS, PARAMS, UNROLLED_TRIALS
-from pipeline.project import CODE_FOLDERS, PROJECT_ROOT, user_path
+from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
 from pipeline.steps import layout
-from pipeline.steps.sequence import DEMONSTRATE, JOB_STEPS, STEPS, TRIAL_STEPS, Step
+from pipeline.steps.sequence import JOB_STEPS, STEPS, TRIAL_STEPS, Step
 
 PACKAGES = ("pipeline", "stages")  # the project's own code
 STAGE_ENTRY, REPORT_ENTRY = "pipeline.dvc_stages", "pipeline.dvc_report"
@@ -110,25 +113,20 @@ def covering(params: Iterable[str]) -> list[str]:
     return [p for p in unique if not any(p.startswith(f"{q}.") for q in unique)]
 
 
-def user_files(config: Config) -> list[str]:
-    """The user's files the config names (recordings, a video), as dvc.yaml paths: relative
-    to the project root where inside it."""
-    named = (config.demo.path, config.demo.balance_path, config.demo.video.path)
-    paths = [user_path(p) for p in named if p]
-    return [(p.relative_to(PROJECT_ROOT) if p.is_relative_to(PROJECT_ROOT) else p).as_posix()
-            for p in paths]
+def user_file(key: str) -> str:
+    """The dvc.yaml dep of the user's file config key `key` names (DVC interpolates it)."""
+    return f"${{{DVC_DEPS}.{dvc_entry(key)}}}"
 
 
 def stage(step: Step, k: int | None = None) -> dict[str, Any]:
     """The dvc.yaml entry of a step (of trial k for a trial step): the command, its code and
-    the files it reads (fit: every earlier trial's record; the user's files params.yaml names
-    for the first step), its params, the files it writes."""
+    the files it reads (fit: every earlier trial's record; the user's files it reads), its
+    params, the files it writes."""
     trial = (k, k - 1) if step.trial else ()
     reads = [data_path(p) for p in step.reads(*trial)]
     if step.earlier is not None:
         reads += [data_path(step.earlier(j)) for j in range(1, k)]
-    if step is DEMONSTRATE:
-        reads += user_files(load_params(PROJECT_ROOT / PARAMS))
+    reads += [user_file(key) for key in step.files]
     return {
         "cmd": f"python -m {STAGE_ENTRY} {step.name}" + (f" {k}" if step.trial else ""),
         "deps": code_deps(STAGE_ENTRY, step.module) + reads,
@@ -198,7 +196,8 @@ def trial_dvc_yaml(step: Step, k: int) -> str:
     entry = stage(step, k)
     root = "/".join([".."] * (len(trial_file(step, k).parts) - 1))
     do = {"cmd": entry.pop("cmd"), "wdir": root, **entry}
-    body = {"stages": {step.name: {"foreach": [k], "do": do}}}
+    body = {"vars": [f"{root}/{PARAMS.as_posix()}:{DVC_DEPS}"],
+            "stages": {step.name: {"foreach": [k], "do": do}}}
     return dump(TRIAL_HEADER.format(k=k, step=step.name), body)
 
 

@@ -1,6 +1,6 @@
 """Running the app as users do (real processes), and what two runs must agree on.
 
-Shared by tests/test_determinism.py and tests/test_launchers.py.
+Shared by tests/test_determinism.py, tests/test_launchers.py and the DVC tests.
 """
 
 from __future__ import annotations
@@ -23,6 +23,19 @@ from pipeline.project import PROJECT_ROOT
 # the tracking settings say where results are logged (the trial loop never reads them) and the
 # config digest hashes them. summary.json holds no paths, timestamps or run ids.
 NOT_COMPARED = ("config.tracking", "config_digest")
+
+
+BIN = Path(sys.executable).parent
+
+
+def dvc(project: Path, *args: str) -> str:
+    """Run `dvc ARGS` in `project`; its output, failing the test with it on an error."""
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
+           "DVC_NO_ANALYTICS": "1", "MPLBACKEND": "Agg"}
+    done = subprocess.run([str(BIN / "dvc"), *args], cwd=project, env=env, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, f"dvc {' '.join(args)}:\n{done.stdout}\n{done.stderr}"
+    return done.stdout
 
 
 def free_port() -> int:

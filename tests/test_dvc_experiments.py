@@ -9,18 +9,16 @@ experiment's commit holds them. The experiments run in a fresh copy of the proje
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from runs import dvc
 
 from pipeline.bench.dvc import copy_project
 from pipeline.dvcfile import PLOTS, report_stage
 from pipeline.project import CODE_FOLDERS, PROJECT_ROOT
 
-BIN = Path(sys.executable).parent
 METRICS = Path("outputs/metrics.json")
 # The default config, MLflow off, and the same with one trial only: the second re-runs the
 # trial stages (every one reads trials.max) and the report, not the demonstration and ingestion.
@@ -28,16 +26,6 @@ FIRST, SECOND = ("tracking=off",), ("tracking=off", "trials.max=1")
 # A grid the run-cache answers but for the report (only it reads `tracking`); with
 # tracking=sqlite the report logs to MLflow from the queue's temporary copy.
 GRID = "tracking=off,sqlite"
-
-
-def dvc(project: Path, *args: str) -> str:
-    """Run `dvc ARGS` in `project`; its output, failing the test with it on an error."""
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
-           "DVC_NO_ANALYTICS": "1", "MPLBACKEND": "Agg"}
-    done = subprocess.run([str(BIN / "dvc"), *args], cwd=project, env=env, capture_output=True,
-                          text=True)
-    assert done.returncode == 0, f"dvc {' '.join(args)}:\n{done.stdout}\n{done.stderr}"
-    return done.stdout
 
 
 def run_experiment(project: Path, name: str, overrides: tuple[str, ...]) -> dict:

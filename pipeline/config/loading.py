@@ -17,7 +17,11 @@ from pipeline.config.composition import compose_raw
 from pipeline.config.experiment import Config, plain
 from pipeline.config.relations import RELATIONS, refuse
 from pipeline.config.robustness import RobustnessConfig
+from pipeline.config.user_files import DVC_DEPS, check_dvc_deps
 from stages.errors import InputError
+
+# Composed nodes the schema leaves out: Hydra's own, and what DVC's stages depend on
+NOT_SCHEMA = ("hydra", DVC_DEPS)
 
 
 def _check_bounds(node: Any, name: str) -> None:
@@ -52,9 +56,9 @@ def validate(raw: Any, schema: type = Config, node: str = "") -> Any:
     `node` is where it sits in the whole config (e.g. "tracking"), for the error's key."""
     if not isinstance(raw, dict):
         # Drop the hydra node before resolving: outside a job, ${hydra.job.num} has no value.
-        raw = OmegaConf.masked_copy(raw, [k for k in raw if k != "hydra"])
+        raw = OmegaConf.masked_copy(raw, [k for k in raw if k not in NOT_SCHEMA])
         raw = OmegaConf.to_container(raw, resolve=True)
-    container = {k: v for k, v in raw.items() if k != "hydra"}
+    container = {k: v for k, v in raw.items() if k not in NOT_SCHEMA}
     try:
         merged = OmegaConf.merge(OmegaConf.structured(schema), container)
         config = OmegaConf.to_object(merged)
@@ -78,6 +82,7 @@ def load_params(path: Path | str) -> Config:
         raise InputError(f"{path}: cannot read a YAML config ({error})") from None
     if not isinstance(raw, dict):
         raise InputError(f"{path}: expected a mapping of config groups")
+    check_dvc_deps(raw, path)
     return validate(raw)
 
 

@@ -24,6 +24,10 @@ WORLD = ("robot.path", "robot.slider", "robot.hinge", "robot.actuator", "robot.p
          "robot.estimator.length_m")
 # Every trial step reads it: a trial beyond it does not run.
 TRIALS = "trials.max"
+# The user's files: the robot's model, which every step reads through its world, and the
+# recordings or the video a demonstration comes from (keys of pipeline.config.user_files).
+MODEL_FILE = ("robot.path",)
+DEMO_FILES = ("demo.path", "demo.balance_path", "demo.video.path")
 
 
 @dataclass(frozen=True)
@@ -33,13 +37,15 @@ class Step:
     A trial step's `reads(k, prev)` and `writes(k)` take trial k and the one before (numbers,
     or dvc.yaml's placeholders); `earlier` is a file it reads of every trial before k (fit:
     their records); `carries` are the written files that hold the learner's state, which a
-    trial that does not run takes from the trial before. A job step's take no trial.
+    trial that does not run takes from the trial before; `files` the config keys naming the
+    user's files it reads. A job step's take no trial.
     """
 
     name: str
     reads: Callable[..., tuple[str, ...]]
     writes: Callable[..., tuple[str, ...]]
     params: tuple[str, ...]
+    files: tuple[str, ...] = MODEL_FILE
     trial: bool = True
     earlier: Callable[[Trial], str] | None = None
     carries: tuple[Callable[[Trial], str], ...] = ()
@@ -52,6 +58,7 @@ class Step:
 
 DEMONSTRATE = Step(
     "demonstrate", trial=False, reads=lambda: (), writes=lambda: (layout.DEMO,),
+    files=(*DEMO_FILES, *MODEL_FILE),
     params=("seed", "capture", "smoothing",  # a user's recording is checked as ingest reads it
             "demo.path", "demo.balance_path", "demo.length_m", "demo.rescale",
             "demo.rescale_to_m", "demo.demonstrator", "demo.video",

@@ -18,10 +18,12 @@ stages:
     - pipeline/atomic.py
     - pipeline/colors.py
     - pipeline/config/__init__.py
+    - pipeline/config/composition.py
     - pipeline/config/experiment.py
     - pipeline/config/loading.py
     - pipeline/config/relations.py
     - pipeline/config/robustness.py
+    - pipeline/config/user_files.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -64,6 +66,10 @@ stages:
     - stages/robot.py
     - stages/task.py
     - stages/vocabulary.py
+    - ${dvc_deps.demo_path}
+    - ${dvc_deps.demo_balance_path}
+    - ${dvc_deps.demo_video_path}
+    - ${dvc_deps.robot_path}
     params:
     - seed
     - capture
@@ -95,10 +101,12 @@ stages:
     - pipeline/atomic.py
     - pipeline/colors.py
     - pipeline/config/__init__.py
+    - pipeline/config/composition.py
     - pipeline/config/experiment.py
     - pipeline/config/loading.py
     - pipeline/config/relations.py
     - pipeline/config/robustness.py
+    - pipeline/config/user_files.py
     - pipeline/dvc_stages.py
     - pipeline/errors.py
     - pipeline/io.py
@@ -132,6 +140,7 @@ stages:
     - stages/task.py
     - stages/vocabulary.py
     - outputs/demo
+    - ${dvc_deps.robot_path}
     params:
     - capture
     - smoothing

@@ -52,9 +52,10 @@ class LocallyWeightedRegression(RegressorMixin, BaseEstimator):
     `bandwidths` are per input, in the input's units, and `inf` leaves an input out (neither
     in the distance nor in the local linear model); `periodic` lists inputs that are angles;
     `ridge` regularises the slopes in bandwidth-scaled units; points beyond `cutoff` bandwidths
-    (weight below exp(-cutoff**2 / 2)) are left out, found with a KD-tree. With `affine_in`
-    (an input index, the control) each local model is affine in that input rather than only
-    linear: its products with the other local features enter too.
+    (weight below exp(-cutoff**2 / 2)) are left out, found by brute force up to
+    BRUTE_FORCE_POINTS stored points and with a KD-tree beyond. With `affine_in` (an input
+    index, the control) each local model is affine in that input rather than only linear: its
+    products with the other local features enter too.
     """
 
     def __init__(self, bandwidths: tuple[float, ...] = (1.0,), periodic: tuple[int, ...] = (),

@@ -35,7 +35,7 @@ def test_a_push_beside_the_papers_balance_writes_its_files(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, named", [
     (["--kicks", "1", "--plot-kick", "2"], "--plot-kick"),
-    (["--compare", "balance=bogus"], "balance/bogus"),
+    (["--compare", "balance=bogus"], "balance=bogus"),
     (["trials.max=0"], "trials.max"),
     (["--seeds", "-1"], "seed"),
 ])

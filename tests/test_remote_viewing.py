@@ -31,9 +31,10 @@ ELSEWHERE = "127.0.0.2"
 
 
 def _make_ui(*args: str, env: dict[str, str] | None = None) -> str:
-    """The command `make ui ARGS` runs (make -n: nothing is run)."""
-    done = subprocess.run(["make", "-n", "ui", *args], cwd=PROJECT_ROOT, capture_output=True,
-                          text=True, env=env, check=True)
+    """The command `make ui ARGS` runs (make -n: nothing is run; --no-print-directory: under
+    `make test`, a nested make would otherwise end with "Leaving directory")."""
+    done = subprocess.run(["make", "-n", "--no-print-directory", "ui", *args], cwd=PROJECT_ROOT,
+                          capture_output=True, text=True, env=env, check=True)
     return done.stdout.strip().splitlines()[-1]
 
 

@@ -11,7 +11,7 @@ from pipeline.config import Config
 from pipeline.project import code_digest
 from pipeline.steps import layout
 from pipeline.steps.skip import trials_that_ran
-from stages.task import arrival_energy
+from stages.evaluate.energy import plan_end_energies
 from stages.vocabulary import Plan
 
 
@@ -46,16 +46,15 @@ def arrival_entry(job: Path, k: int, plan: Plan) -> dict:
     demonstrated transition, or for the imitation), the target's aim, and the arrival energy
     the plan predicted and the learner then estimated at the plan's end."""
     length = io.load_estimator_length(Path(job) / layout.model(k))
-    record = io.load_record(Path(job) / layout.record(k))
-    end = plan.states.shape[0] - 1
+    planned, arrived = plan_end_energies(plan, io.load_record(Path(job) / layout.record(k)),
+                                         length)
     band = plan.target.band
     fields = ("low", "high", "energy_low", "energy_high", "centre")
     return {"band_parameter": None if band is None else band.parameter,
             **{f"band_{name}": None if band is None else getattr(band, name) for name in fields},
             "base_c": plan.target.base_c, "base_delta_theta": plan.target.base_delta_theta,
             "aim_energy": plan.target.aim_energy,
-            "planned_energy": arrival_energy(plan.states[end], length),
-            "arrival_energy": arrival_energy(record.estimated[end], length)}
+            "planned_energy": planned, "arrival_energy": arrived}
 
 
 def learner_entry(job: Path, k: int) -> dict:

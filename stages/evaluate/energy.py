@@ -48,11 +48,19 @@ def energy_direction(record: TrialRecord, evaluation: Evaluation, capture_angle:
     return 1.0
 
 
+def plan_end_energies(plan: Plan, record: TrialRecord, pendulum_length: float
+                      ) -> tuple[float, float]:
+    """The arrival energy at the plan's last frame: as the plan predicted it on the learned
+    model, and as the learner then estimated it on the robot."""
+    end = plan.states.shape[0] - 1
+    return (arrival_energy(plan.states[end], pendulum_length),
+            arrival_energy(record.estimated[end], pendulum_length))
+
+
 def arrival_miss(plan: Plan, record: TrialRecord, pendulum_length: float | None) -> float | None:
     """How far the pendulum's energy at the plan's end, as the learner estimated it, missed the
     target's aim (`Target.aim_energy`): + too much. None for the imitation or without an aim."""
     aim = plan.target.aim_energy
     if plan.kind != "planned" or aim is None or pendulum_length is None:
         return None
-    end = plan.states.shape[0] - 1
-    return arrival_energy(record.estimated[end], pendulum_length) - aim
+    return plan_end_energies(plan, record, pendulum_length)[1] - aim
